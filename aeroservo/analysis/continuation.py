@@ -159,6 +159,10 @@ class Problem:
     derivative : callable, optional
         ``derivative(p) -> (dE/dp, dA/dp)``; without it the crossings are located by
         regula falsi alone.
+    operator : callable, optional
+        ``operator(p, derivative) -> (M, dM)``: ``M = E⁻¹A`` and, if ``derivative``,
+        ``dM/dp`` (else None), raising ``numpy.linalg.LinAlgError`` where ``E`` is
+        singular; a fast path (default: from ``matrices`` and ``derivative``).
     transform : ndarray, optional
         ``x = transform @ φ``: the physical state of an eigenvector (default identity).
     parameter, unit : str
@@ -173,6 +177,7 @@ class Problem:
     keep: tuple
     groups: tuple
     derivative: object = None
+    operator: object = None
     transform: np.ndarray | None = None
     parameter: str = "U"
     unit: str = "m/s"
@@ -184,6 +189,8 @@ class Problem:
             raise TypeError("matrices and weights must be callables of the parameter values")
         if self.derivative is not None and not callable(self.derivative):
             raise TypeError("derivative must be a callable or None")
+        if self.operator is not None and not callable(self.operator):
+            raise TypeError("operator must be a callable or None")
         object.__setattr__(self, "keep", tuple(int(i) for i in self.keep))
         object.__setattr__(self, "groups", tuple(str(g) for g in self.groups))
         if len(self.keep) != len(self.groups) or not self.keep:
@@ -564,30 +571,39 @@ def _chord(a, b):
     return np.abs(a - b) / np.sqrt((1 + np.abs(a) ** 2) * (1 + np.abs(b) ** 2))
 
 
-def _eig_batch(problem, p, derivatives=False, mats=None):
+def _operator(problem, q, derivatives):
+    """``M = E⁻¹A`` (and ``dM/dp``) at values ``q``: the problem's fast path, or solves."""
+    if problem.operator is not None:
+        return problem.operator(q, derivatives)
+    E, A = problem.matrices(q)[:2]
+    n = A.shape[-1]
+    if not derivatives:
+        return np.linalg.solve(E, A), None
+    X = np.linalg.solve(E, np.concatenate([A, *problem.derivative(q)[1::-1]], -1))
+    M = X[..., :n]
+    return M, X[..., n : 2 * n] - X[..., 2 * n :] @ M
+
+
+def _eig_batch(problem, p, derivatives=False):
     """Eigenpairs at values ``p`` (chunked): lam (k,n), V (k,n,n) and ``dλ/dp`` (or None).
 
-    One LU of ``E`` per value solves for ``E⁻¹[A, A', E']`` at once; then
-    ``dλ = diag(V⁻¹ (E⁻¹A' - E⁻¹E' E⁻¹A) V)`` (left eigenvectors are the rows of
+    ``dλ = diag(V⁻¹ M' V)`` with ``M' = d(E⁻¹A)/dp`` (left eigenvectors are the rows of
     ``V⁻¹``).  A value where ``E`` is exactly singular is moved off it by 1e-9 relative,
-    in ``p``.  If ``mats`` is a list, ``(E, A)`` at the (moved) values are appended to it.
+    in ``p`` (in place).
     """
     derivatives = derivatives and problem.derivative is not None
     lam_all, V_all, dl_all, p_all = [], [], [], []
     for s in range(0, p.size, CHUNK):
         q = p[s : s + CHUNK]
         for attempt in range(2):
-            E, A = problem.matrices(q)[:2]
-            n = A.shape[-1]
-            rhs = np.concatenate([A, *problem.derivative(q)[1::-1]], -1) if derivatives else A
             try:
-                X = np.linalg.solve(E, rhs)
+                M, dM = _operator(problem, q, derivatives)
                 break
             except np.linalg.LinAlgError:  # det E = 0 exactly at some value: step off it
                 if attempt:
                     raise
+                E = problem.matrices(q)[0]
                 q = np.where(np.abs(np.linalg.det(E)) == 0, q * (1 + 1e-9) + 1e-300, q)
-        M = X[..., :n]
         lam, V = np.linalg.eig(M)
         if not np.all(np.isfinite(lam)):
             bad = q[~np.all(np.isfinite(lam), axis=1)][0]
@@ -596,17 +612,19 @@ def _eig_batch(problem, p, derivatives=False, mats=None):
                 "finite: the model has no meaning there (choose another range)"
             )
         if derivatives:
-            D = X[..., n : 2 * n] - X[..., 2 * n :] @ M
             try:
-                dl = np.diagonal(np.linalg.solve(V, D @ V), axis1=1, axis2=2)
+                Vi = np.linalg.inv(V)
+                dl = np.einsum("kji,kij->kj", Vi, dM @ V)
             except np.linalg.LinAlgError:  # defective eigenvectors: no derivative there
                 dl = np.full(lam.shape, np.nan + 0j)
             dl_all.append(dl)
-        if mats is not None:
-            mats.append((E, A))
         p_all.append(q)
         lam_all.append(lam)
         V_all.append(V)
+    if len(lam_all) == 1:
+        lam, V = lam_all[0], V_all[0]
+        p[:] = p_all[0]
+        return lam, V, (dl_all[0] if derivatives else None)
     lam, V = np.concatenate(lam_all), np.concatenate(V_all)
     p[:] = np.concatenate(p_all)  # values moved off det E = 0, in place
     return lam, V, (np.concatenate(dl_all) if derivatives else None)
@@ -623,24 +641,19 @@ class _Points:
         # group membership matrix (m, g): energies of all groups in one product
         self.G = (groups[:, None] == self.names[None, :]).astype(float)
         self.evaluations = 0
-        self.last = None  # (E, A, weights) of the latest evaluate(..., keep_matrices=True)
 
-    def evaluate(self, p, derivatives=True, keep_matrices=False):
-        mats = [] if keep_matrices else None
-        lam, V, dl = _eig_batch(self.problem, p, derivatives, mats)
+    def evaluate(self, p, derivatives=True):
+        """Eigenpairs at ``p``: ``lam, V, W`` (weighted unit vectors), label indices, dλ."""
+        lam, V, dl = _eig_batch(self.problem, p, derivatives)
         self.evaluations += p.size
         w = np.asarray(self.problem.weights(p), dtype=float)  # (k, m)
-        if keep_matrices:
-            E = np.concatenate([m[0] for m in mats])
-            A = np.concatenate([m[1] for m in mats])
-            self.last = (E, A, w)
         T = self.problem.transform
         X = V if T is None else T @ V
         W = X[:, self.keep, :] * w[:, :, None]
-        nrm = np.linalg.norm(W, axis=1, keepdims=True)
-        W = W / np.where(nrm > 0, nrm, 1.0)
-        energy = np.swapaxes(np.abs(W) ** 2, 1, 2) @ self.G  # (k, n, g)
-        labels = self.names[np.argmax(energy, axis=-1)]
+        a2 = W.real**2 + W.imag**2
+        nrm = np.sqrt(a2.sum(axis=1, keepdims=True))
+        W /= np.where(nrm > 0, nrm, 1.0)
+        labels = np.argmax(np.swapaxes(a2, 1, 2) @ self.G, axis=-1)  # (k, n) group index
         return lam, V, W, labels, dl
 
 
@@ -948,7 +961,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
             at += c - prev
             Ps.append(np.array(ch["p"][:-1]))
             Ls.append(np.array(ch["lam"][:-1]))
-            LABs.append(np.array(ch["lab"][:-1], dtype=object).reshape(-1, lam_g.shape[1]))
+            LABs.append(np.array(ch["lab"][:-1], dtype=np.intp).reshape(-1, lam_g.shape[1]))
             PERMs.append(np.array(ch["perm"]))
             for j, fl in enumerate(ch["flip"]):
                 for r in np.nonzero(fl)[0]:
@@ -977,7 +990,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     branch_of = np.empty_like(order)  # eigen index at point i -> column
     np.put_along_axis(branch_of, order, np.arange(nb)[None, :], 1)
     lam_t = np.take_along_axis(L, order, 1)
-    lab_t = np.take_along_axis(LAB, order, 1)
+    lab_t = pts.names[np.take_along_axis(LAB, order, 1)]
 
     # ---------------------------------------------------------------- 4. crossings
     crossings = _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel)
@@ -1047,7 +1060,7 @@ def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
                 db=None if db is None else db[rb].real,
                 direction=1 if unstable(lb) else -1,
                 branch=int(branch_of[cell, r]),
-                label=str(LAB[cell, r]),
+                label=str(pts.names[LAB[cell, r]]),
                 x=None,
                 lam=None,
                 v=None,
@@ -1176,13 +1189,11 @@ def _evaluate_safely(problem, pts, live, x, xtol_rel):
 def _evaluate_iterates(problem, pts, live, x):
     """Eigenpairs at the iterates; select each item's branch; ``f`` and ``df/dp``."""
     asked = x.copy()  # det E = 0 exactly: the eigenpairs are taken just beside it
-    lam, V, W, lab, _ = pts.evaluate(x, derivatives=False, keep_matrices=True)
-    E, A, w = pts.last  # at the values evaluated (x, moved off det E = 0 in place)
-    der = problem.derivative(x) if problem.derivative is not None else None
-    need_E = der is not None or any(it["singular"] for it in live)
-    if need_E:
-        E0 = E if np.array_equal(asked, x) else problem.matrices(asked)[0]
-    pending = []  # (item, row, eigen index, (A' - λE') v): dλ/dp solved in one batch below
+    lam, V, W, lab, dl = pts.evaluate(x, derivatives=True)
+    if any(it["singular"] for it in live):
+        E0 = problem.matrices(asked)[0]
+        der = problem.derivative(x) if problem.derivative is not None else None
+        E = E0 if np.array_equal(asked, x) else problem.matrices(x)[0]
     for i, it in enumerate(live):
         if it["singular"]:
             s, ld = np.linalg.slogdet(E0[i])
@@ -1190,19 +1201,19 @@ def _evaluate_iterates(problem, pts, live, x):
             x[i] = asked[i]
             j = int(np.argmax(np.abs(lam[i])))
             it["lam_x"], it["j"] = lam[i, j], j
+            it["df"] = None
             if der is not None:  # d det E/dp = det E tr(E⁻¹ E')
                 try:
                     it["df"] = it["f"] * np.trace(np.linalg.solve(E[i], der[0][i]))
                 except np.linalg.LinAlgError:
-                    it["df"] = None
-            else:
-                it["df"] = None
+                    pass
         else:
             t = (x[i] - it["a"]) / (it["b"] - it["a"])
             pred = it["la"] + t * (it["lb"] - it["la"])
+            Wi = W[i]
             mac = (
-                np.abs(it["Wa"].conj() @ W[i]) ** 2 * (1 - t)
-                + np.abs(it["Wb"].conj() @ W[i]) ** 2 * t
+                np.abs(it["Wa"].conj() @ Wi) ** 2 * (1 - t)
+                + np.abs(it["Wb"].conj() @ Wi) ** 2 * t
             )
             scale = abs(it["la"]) + abs(it["lb"]) + 1e-300
             cost = (1 - mac) + np.abs(lam[i] - pred) / scale
@@ -1212,44 +1223,21 @@ def _evaluate_iterates(problem, pts, live, x):
             it["lam_x"], it["j"] = lam[i, j], j
             it["f"] = _f(lam[i, j], it["shift"])
             it["df"] = None
-            if der is not None:
-                pending.append((it, i, j, (der[1][i] - lam[i, j] * der[0][i]) @ V[i][:, j]))
+            if dl is not None and np.isfinite(dl[i, j]):
+                it["df"] = float(dl[i, j].real)
         it["x_now"] = x[i]
-        it["lab_x"] = str(lab[i, it["j"]])
+        it["lab_x"] = str(pts.names[lab[i, it["j"]]])
+    w = np.asarray(problem.weights(x), dtype=float)
+    for i, it in enumerate(live):  # the critical eigenvector, normalised
         vfull = V[i][:, it["j"]]
         if problem.transform is not None:
             vfull = problem.transform @ vfull
         it["v_x"] = _normalise(vfull, w[i], pts.keep)
-    if pending:
-        _dlam_batch(E, V, pending)
-
-
-def _dlam_batch(E, V, pending):
-    """``df = Re dλ_j/dp`` of every pending item: :func:`_dlam` for all in two solves."""
-    rows = np.array([i for _, i, _, _ in pending])
-    try:
-        y = np.linalg.solve(E[rows], np.array([r for *_, r in pending])[:, :, None])
-        z = np.linalg.solve(V[rows], y)[:, :, 0]
-    except np.linalg.LinAlgError:  # one of them singular: item by item
-        for it, i, j, r in pending:
-            try:
-                it["df"] = np.linalg.solve(V[i], np.linalg.solve(E[i], r))[j].real
-            except np.linalg.LinAlgError:
-                it["df"] = None
-        return
-    for k, (it, _, j, _) in enumerate(pending):
-        it["df"] = z[k, j].real
 
 
 def _f(lam, shift):
     """``Re λ``, or ``Re λ - NEUTRAL_TOL |λ|`` (positive exactly where :func:`unstable` is)."""
     return lam.real - NEUTRAL_TOL * abs(lam) if shift else lam.real
-
-
-def _dlam(E, A, dE, dA, lam, v, V, j):
-    """``dλ_j/dp = u_j^H E⁻¹ (A' - λ E') v_j`` with ``u_j^H`` row ``j`` of ``V⁻¹``."""
-    y = np.linalg.solve(E, (dA - lam * dE) @ v)
-    return np.linalg.solve(V, y)[j]
 
 
 def _step(it, xtol_rel):

@@ -97,6 +97,7 @@ def speed_problem(model) -> Problem:
     groups = tuple(model.state_groups)
     n = len(groups)
     deriv = getattr(pencil, "derivative", None)
+    operator = getattr(pencil, "operator", None)
 
     # a Model's weights without re-checking the speeds (the engine's are checked values)
     fast = isinstance(model, Model) and type(model).state_scale is Model.state_scale
@@ -111,6 +112,7 @@ def speed_problem(model) -> Problem:
         keep=tuple(range(nq, n)),
         groups=groups[nq:],
         derivative=deriv,
+        operator=operator,
         parameter="U",
         unit="m/s",
         label=model.label,
