@@ -612,11 +612,7 @@ def _eig_batch(problem, p, derivatives=False):
                 "finite: the model has no meaning there (choose another range)"
             )
         if derivatives:
-            try:
-                Vi = np.linalg.inv(V)
-                dl = np.einsum("kji,kij->kj", Vi, dM @ V)
-            except np.linalg.LinAlgError:  # defective eigenvectors: no derivative there
-                dl = np.full(lam.shape, np.nan + 0j)
+            dl = _dlam_grid(lam, V, dM, real=not np.iscomplexobj(M))
             dl_all.append(dl)
         p_all.append(q)
         lam_all.append(lam)
@@ -628,6 +624,40 @@ def _eig_batch(problem, p, derivatives=False):
     lam, V = np.concatenate(lam_all), np.concatenate(V_all)
     p[:] = np.concatenate(p_all)  # values moved off det E = 0, in place
     return lam, V, (np.concatenate(dl_all) if derivatives else None)
+
+
+def _dlam_grid(lam, V, dM, real=True):
+    """``dλ = diag(V⁻¹ M' V)`` for a batch, in real arithmetic.
+
+    For a real ``M`` LAPACK's real eigenvector basis ``V_R`` (the real vectors, and
+    ``Re v, Im v`` of each conjugate pair, ``Im λ > 0`` first) is recovered from ``V``;
+    with ``K = V_R⁻¹ M' V_R`` the derivative of a real eigenvalue is ``K_jj``, and that of
+    the pair ``(j, j+1)`` is ``(K_jj + K_j+1,j+1)/2 + i (K_j,j+1 - K_j+1,j)/2``: one real
+    inverse instead of a complex one (``real``: ``M`` is real).  NaN where ``V`` is
+    singular (defective).
+    """
+    if not real or np.iscomplexobj(dM):
+        try:
+            return np.einsum("kji,kij->kj", np.linalg.inv(V), dM @ V)
+        except np.linalg.LinAlgError:
+            return np.full(lam.shape, np.nan + 0j)
+    neg = lam.imag < 0
+    VR = np.where(neg[:, None, :], -V.imag, V.real)
+    try:
+        Ri = np.linalg.inv(VR)
+    except np.linalg.LinAlgError:
+        return np.full(lam.shape, np.nan + 0j)
+    X = dM @ VR
+    Kd = np.einsum("kji,kij->kj", Ri, X)
+    dl = Kd.astype(complex)
+    if lam.shape[1] > 1:
+        up = np.einsum("kji,kij->kj", Ri[:, :-1], X[:, :, 1:])  # K[j, j+1]
+        lo = np.einsum("kji,kij->kj", Ri[:, 1:], X[:, :, :-1])  # K[j+1, j]
+        first = lam.imag[:, :-1] > 0
+        pair = 0.5 * (Kd[:, :-1] + Kd[:, 1:]) + 0.5j * (up - lo)
+        dl[:, :-1] = np.where(first, pair, dl[:, :-1])
+        dl[:, 1:] = np.where(first, pair.conj(), dl[:, 1:])
+    return dl
 
 
 class _Points:
@@ -666,16 +696,17 @@ def _match(Wa, Wb, la, lb):
     is then in doubt).  Returns ``perm`` (c, n), the MAC of each matched pair (c, n) and
     whether the best match was a permutation (c,).
     """
-    mac = np.abs(np.matmul(np.swapaxes(Wa.conj(), 1, 2), Wb)) ** 2  # (c, n, n)
-    scale = np.abs(la)[:, :, None] + np.abs(lb)[:, None, :] + 1e-300
-    tol = 1e-8 * scale
-    opposite = (
-        (la.imag[:, :, None] * lb.imag[:, None, :] < 0)
-        & (np.abs(la.imag)[:, :, None] > tol)
-        & (np.abs(lb.imag)[:, None, :] > tol)
-    )
-    cost = (1.0 - mac) + 0.5 * np.abs(la[:, :, None] - lb[:, None, :]) / scale
-    cost[opposite] += 10.0
+    G = np.matmul(np.swapaxes(Wa.conj(), 1, 2), Wb)
+    mac = G.real**2 + G.imag**2  # (c, n, n)
+    sa, sb = np.abs(la), np.abs(lb)
+    # clearly complex: |Im λ| > 2e-8 |λ|; +1 / -1 by the sign of Im λ, else 0
+    ca = np.sign(la.imag) * (np.abs(la.imag) > 2e-8 * sa)
+    cb = np.sign(lb.imag) * (np.abs(lb.imag) > 2e-8 * sb)
+    cost = np.abs(la[:, :, None] - lb[:, None, :])
+    cost /= sa[:, :, None] + sb[:, None, :] + 1e-300
+    cost *= 0.5
+    cost += 1.0 - mac
+    cost += 10.0 * (ca[:, :, None] * cb[:, None, :] < 0)
     perm = np.argmin(cost, axis=2)
     n = la.shape[1]
     ok = (np.sort(perm, axis=1) == np.arange(n)).all(axis=1)
@@ -746,7 +777,7 @@ def _judge(problem, pa, pb, la, lb, Wa, Wb, dla, dlb):
             dev = np.maximum(np.abs(ta2 - step), np.abs(tb2 - step))
             dist = np.minimum(np.abs(a2.real), np.abs(b2.real))
             need = np.where(~flip & ~neutral, NEAR_FACTOR * dev / dist, 0.0)
-        need = np.nan_to_num(need, nan=2.0, posinf=float(MAX_SPLIT))
+        need = np.where(np.isnan(need), 2.0, np.minimum(need, float(MAX_SPLIT)))
         near = need > 1
     # (the eigenvalues as a set vary continuously: an ambiguous eigenvector match only
     # matters where a branch is near the boundary or crosses it)
@@ -1089,13 +1120,13 @@ def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
             it["ref"] = ref
             it["fa"] = sgn[2 * i] * math.exp(logd[2 * i] - ref)
             it["fb"] = sgn[2 * i + 1] * math.exp(logd[2 * i + 1] - ref)
-    for it in items:  # first step: Newton from the nearer end, else regula falsi
+    for it in items:  # first step: root of the Hermite cubic, else regula falsi
         a, b, fa, fb = it["a"], it["b"], it["fa"], it["fb"]
         it["next"] = a - fa * (b - a) / (fb - fa)
-        if not it["singular"] and it["da"] is not None and np.isfinite([it["da"], it["db"]]).all():
-            x0, f0, d0 = (a, fa, it["da"]) if abs(fa) < abs(fb) else (b, fb, it["db"])
-            if d0 != 0 and a < x0 - f0 / d0 < b:
-                it["next"] = x0 - f0 / d0
+        if not it["singular"] and it["da"] is not None:
+            x0 = _hermite_root(a, b, fa, fb, it["da"], it["db"])
+            if x0 is not None:
+                it["next"] = x0
     for _ in range(MAX_ITERATIONS):
         live = [it for it in items if not it["done"]]
         if not live:
@@ -1233,6 +1264,40 @@ def _evaluate_iterates(problem, pts, live, x):
         if problem.transform is not None:
             vfull = problem.transform @ vfull
         it["v_x"] = _normalise(vfull, w[i], pts.keep)
+
+
+def _hermite_root(a, b, fa, fb, da, db):
+    """The root in ``(a, b)`` of the cubic with values ``fa, fb`` and slopes ``da, db``.
+
+    ``fa`` and ``fb`` have opposite signs; a safeguarded Newton iteration on the cubic
+    (a few scalar steps, no evaluation of the problem).  None if the slopes are not finite.
+    """
+    if not (math.isfinite(da) and math.isfinite(db)):
+        return None
+    h = b - a
+    ma, mb = da * h, db * h
+    c0, c1 = fa, ma  # p(t) = c0 + c1 t + c2 t² + c3 t³ on t in [0, 1]
+    c2 = 3 * (fb - fa) - 2 * ma - mb
+    c3 = 2 * (fa - fb) + ma + mb
+    lo, hi = 0.0, 1.0
+    t = fa / (fa - fb)
+    for _ in range(30):
+        p = c0 + t * (c1 + t * (c2 + t * c3))
+        if p == 0:
+            break
+        if (p > 0) == (fa > 0):
+            lo = t
+        else:
+            hi = t
+        dp = c1 + t * (2 * c2 + 3 * t * c3)
+        tn = t - p / dp if dp != 0 else 0.5 * (lo + hi)
+        if not lo < tn < hi:
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 1e-15:
+            t = tn
+            break
+        t = tn
+    return a + t * h if 0.0 < t < 1.0 else None
 
 
 def _f(lam, shift):
