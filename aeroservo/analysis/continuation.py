@@ -81,6 +81,7 @@ __all__ = [
     "MAX_NEW_POINTS",
     "MAX_ITERATIONS",
     "MAX_SPLIT",
+    "NEWTON_SAFETY",
     "CHUNK",
 ]
 
@@ -99,6 +100,9 @@ CHORD_MAX = 0.1
 NEAR_FACTOR = 2.0
 #: Rounds of subdivision, new values in all, and Newton/regula falsi iterations: bounds.
 MAX_ROUNDS, MAX_NEW_POINTS, MAX_ITERATIONS = 80, 20_000, 60
+#: A Newton step is accepted without evaluating its result when this many times the
+#: predicted error ``K s²`` is within the tolerance.
+NEWTON_SAFETY = 4.0
 #: Most sub-cells a doubtful cell is divided into in one round.
 MAX_SPLIT = 8
 #: Parameter values per batched LAPACK call.
@@ -1124,9 +1128,9 @@ def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
         a, b, fa, fb = it["a"], it["b"], it["fa"], it["fb"]
         it["next"] = a - fa * (b - a) / (fb - fa)
         if not it["singular"] and it["da"] is not None:
-            x0 = _hermite_root(a, b, fa, fb, it["da"], it["db"])
-            if x0 is not None:
-                it["next"] = x0
+            root = _hermite_root(a, b, fa, fb, it["da"], it["db"])
+            if root is not None:
+                it["next"], it["K"] = root
     for _ in range(MAX_ITERATIONS):
         live = [it for it in items if not it["done"]]
         if not live:
@@ -1256,6 +1260,7 @@ def _evaluate_iterates(problem, pts, live, x):
             it["df"] = None
             if dl is not None and np.isfinite(dl[i, j]):
                 it["df"] = float(dl[i, j].real)
+                it["dlam_x"] = complex(dl[i, j])
         it["x_now"] = x[i]
         it["lab_x"] = str(pts.names[lab[i, it["j"]]])
     w = np.asarray(problem.weights(x), dtype=float)
@@ -1270,7 +1275,8 @@ def _hermite_root(a, b, fa, fb, da, db):
     """The root in ``(a, b)`` of the cubic with values ``fa, fb`` and slopes ``da, db``.
 
     ``fa`` and ``fb`` have opposite signs; a safeguarded Newton iteration on the cubic
-    (a few scalar steps, no evaluation of the problem).  None if the slopes are not finite.
+    (a few scalar steps, no evaluation of the problem).  Returns ``(root, K)`` with ``K``
+    the cubic's ``|f''/(2f')|`` there, or None if the slopes are not finite.
     """
     if not (math.isfinite(da) and math.isfinite(db)):
         return None
@@ -1297,7 +1303,13 @@ def _hermite_root(a, b, fa, fb, da, db):
             t = tn
             break
         t = tn
-    return a + t * h if 0.0 < t < 1.0 else None
+    if not 0.0 < t < 1.0:
+        return None
+    # curvature of the cubic at the root, f''/(2 f') in units of 1/p: a Newton step s
+    # from near the root leaves an error of about K s² (quadratic convergence)
+    d1 = c1 + t * (2 * c2 + 3 * t * c3)
+    K = abs((2 * c2 + 6 * t * c3) / (2 * d1 * h)) if d1 != 0 else math.inf
+    return a + t * h, K
 
 
 def _f(lam, shift):
@@ -1339,8 +1351,21 @@ def _step(it, xtol_rel):
     if df is not None and df != 0 and np.isfinite(df):
         cand = x - f / df
         margin = 0.01 * (b - a)
-        if a + margin < cand < b - margin or abs(cand - x) <= tol:
+        # inside the bracket, away from its ends or a small step from the iterate
+        # (which is now one of the ends): the Newton step
+        if (a < cand < b and (a + margin < cand < b - margin or abs(cand - x) <= margin)) or (
+            abs(cand - x) <= tol
+        ):
             nxt = cand
+            step, prev = cand - x, it.get("s_prev")
+            # error after this step ≈ K step² (K from the cubic and from the ratio of
+            # the last two steps, the larger): accept it without another evaluation
+            K = max(it.get("K") or 0.0, abs(step) / prev**2 if prev else 0.0)
+            it["s_prev"] = step
+            if K > 0 and NEWTON_SAFETY * K * step**2 <= tol and "dlam_x" in it:
+                it["x"], it["done"] = cand, True
+                it["lam"] = it["lam_x"] + it["dlam_x"] * step
+                return
     if nxt is None:
         nxt = a - fa * (b - a) / (fb - fa)
         if not (a < nxt < b):
