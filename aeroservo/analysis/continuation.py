@@ -891,6 +891,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
             dl=[keepW[a][2], keepW[b][2]],
             perm=[perm_g[c]],
             doubt=[float(sev_g[c])],
+            depth=[0],
             flip=[flip_g[c]],
         )
     new_points, rounds, unresolved = 0, 0, []
@@ -900,7 +901,10 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
             for j, d in enumerate(ch["doubt"]):
                 a, b = ch["p"][j], ch["p"][j + 1]
                 if d > 1 and (b - a) > xtol_rel * max(abs(a), abs(b)):
-                    todo.append((c, j, int(min(max(math.ceil(d), 2), MAX_SPLIT))))
+                    # a cell still in doubt after splits (a branch point, where the test
+                    # is scale-free) is split finer each time: 2, 2, 4, 8 ... sub-cells
+                    m = max(math.ceil(d), 2, 2 ** ch["depth"][j] // 2)
+                    todo.append((c, j, int(min(m, MAX_SPLIT))))
         if not todo:
             break
         total = sum(m - 1 for _, _, m in todo)
@@ -931,6 +935,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
                 ch[key][j + 1 : j + 1] = val
             for key in ("perm", "doubt", "flip"):
                 ch[key][j : j + 1] = [None] * m
+            ch["depth"][j : j + 1] = [ch["depth"][j] + 1] * m
         # recompute the status of every cell next to a new point
         cells = [(c, j) for c, ch in chains.items() for j, d in enumerate(ch["doubt"]) if d is None]
         for c, j in cells:
