@@ -631,7 +631,7 @@ def _eig_batch(problem, p, derivatives=False):
 
 
 def _dlam_grid(lam, V, dM, real=True):
-    """``dλ = diag(V⁻¹ M' V)`` for a batch, in real arithmetic.
+    """``dλ = diag(V⁻¹ M' V)`` for a batch, in real arithmetic (docs/theory.md T.119).
 
     For a real ``M`` LAPACK's real eigenvector basis ``V_R`` (the real vectors, and
     ``Re v, Im v`` of each conjugate pair, ``Im λ > 0`` first) is recovered from ``V``;
@@ -1363,8 +1363,8 @@ def _step(it, xtol_rel):
         ):
             nxt = cand
             step, prev = cand - x, it.get("s_prev")
-            # error after this step ≈ K step² (K from the cubic and from the ratio of
-            # the last two steps, the larger): accept it without another evaluation
+            # error after this step ≈ K step² (T.120; K from the cubic and from the ratio
+            # of the last two steps, the larger): accept it without another evaluation
             K = max(it.get("K") or 0.0, abs(step) / prev**2 if prev else 0.0)
             it["s_prev"] = step
             if K > 0 and NEWTON_SAFETY * K * step**2 <= tol and "dlam_x" in it:

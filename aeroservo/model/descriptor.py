@@ -159,7 +159,8 @@ class LaurentPencil:
 
         Where ``E`` does not depend on the speed (every model without the acceleration
         feed-through of a pressure controller), ``M = Σ_p U0^p E⁻¹A_p`` with the products
-        ``E⁻¹A_p`` computed once: one matrix product per batch, no factorization.
+        ``E⁻¹A_p`` computed once: one matrix product per batch, no factorization; where
+        ``E`` varies in a few rows, the low-rank update docs/theory.md (T.118).
 
         Parameters
         ----------
