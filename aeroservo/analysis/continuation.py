@@ -64,6 +64,7 @@ __all__ = [
     "StableInterval",
     "StabilityResult",
     "continuation",
+    "continuation_many",
     "check_xtol_rel",
     "first_crossing",
     "upper_limit",
@@ -588,46 +589,145 @@ def _operator(problem, q, derivatives):
     return M, X[..., n : 2 * n] - X[..., 2 * n :] @ M
 
 
-def _eig_batch(problem, p, derivatives=False):
-    """Eigenpairs at values ``p`` (chunked): lam (k,n), V (k,n,n) and ``dλ/dp`` (or None).
+def _operator_safely(problem, q, derivatives):
+    """:func:`_operator`, moving a value where ``det E = 0`` exactly off it by 1e-9
+    relative; returns ``(q, M, dM)`` with the values used."""
+    try:
+        return (q, *_operator(problem, q, derivatives))
+    except np.linalg.LinAlgError:
+        E = problem.matrices(q)[0]
+        q = np.where(np.abs(np.linalg.det(E)) == 0, q * (1 + 1e-9) + 1e-300, q)
+        return (q, *_operator(problem, q, derivatives))
 
-    ``dλ = diag(V⁻¹ M' V)`` with ``M' = d(E⁻¹A)/dp`` (left eigenvectors are the rows of
-    ``V⁻¹``).  A value where ``E`` is exactly singular is moved off it by 1e-9 relative,
-    in ``p`` (in place).
+
+class _Eval:
+    """A request of a continuation to its driver: the eigenpairs at values ``p``."""
+
+    __slots__ = ("pts", "p", "derivatives")
+
+    def __init__(self, pts, p, derivatives=True):
+        self.pts, self.p, self.derivatives = pts, p, derivatives
+
+
+class _Judge:
+    """A request of a continuation to its driver: :func:`_judge` of a batch of cells."""
+
+    __slots__ = ("args",)
+
+    def __init__(self, *args):
+        self.args = args
+
+
+def _evaluate(requests):
+    """Serve :class:`_Eval` requests of one or many problems with shared LAPACK calls.
+
+    Each problem forms its own ``M = E⁻¹A`` (its operator, a few µs); the eigenpairs of
+    all of them and the slopes ``dλ/dp`` (T.119) are then computed in single batched
+    calls (chunks of :data:`CHUNK` matrices).  Returns, per request, ``(lam, V, W,
+    labels, dλ or None)`` or the exception to raise in its continuation; the values of a
+    request moved off ``det E = 0`` are changed in place.
     """
-    derivatives = derivatives and problem.derivative is not None
-    lam_all, V_all, dl_all, p_all = [], [], [], []
-    for s in range(0, p.size, CHUNK):
-        q = p[s : s + CHUNK]
-        for attempt in range(2):
-            try:
-                M, dM = _operator(problem, q, derivatives)
-                break
-            except np.linalg.LinAlgError:  # det E = 0 exactly at some value: step off it
-                if attempt:
-                    raise
-                E = problem.matrices(q)[0]
-                q = np.where(np.abs(np.linalg.det(E)) == 0, q * (1 + 1e-9) + 1e-300, q)
-        lam, V = np.linalg.eig(M)
-        if not np.all(np.isfinite(lam)):
-            bad = q[~np.all(np.isfinite(lam), axis=1)][0]
-            raise ValueError(
-                f"{problem.label}: the eigenvalues at {problem.parameter}={bad:g} are not "
-                "finite: the model has no meaning there (choose another range)"
+    out = [None] * len(requests)
+    groups = {}
+    for i, r in enumerate(requests):
+        prob = r.pts.problem
+        d = r.derivatives and prob.derivative is not None
+        try:
+            q, M, dM = _operator_safely(prob, r.p, d)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            out[i] = exc
+            continue
+        r.p[:] = q
+        key = (M.shape[-1], M.dtype.kind, d)
+        groups.setdefault(key, []).append((i, M, dM))
+    for (_, kind, d), members in groups.items():
+        M = np.concatenate([m for _, m, _ in members]) if len(members) > 1 else members[0][1]
+        lam, V, dl = [], [], []
+        for s in range(0, M.shape[0], CHUNK):
+            lc, Vc = np.linalg.eig(M[s : s + CHUNK])
+            lam.append(lc)
+            V.append(Vc)
+        lam = lam[0] if len(lam) == 1 else np.concatenate(lam)
+        V = V[0] if len(V) == 1 else np.concatenate(V)
+        if d:
+            dM = np.concatenate([x for *_, x in members]) if len(members) > 1 else members[0][2]
+            dl = np.concatenate(
+                [
+                    _dlam_grid(lam[s : s + CHUNK], V[s : s + CHUNK], dM[s : s + CHUNK], kind != "c")
+                    for s in range(0, M.shape[0], CHUNK)
+                ]
             )
-        if derivatives:
-            dl = _dlam_grid(lam, V, dM, real=not np.iscomplexobj(M))
-            dl_all.append(dl)
-        p_all.append(q)
-        lam_all.append(lam)
-        V_all.append(V)
-    if len(lam_all) == 1:
-        lam, V = lam_all[0], V_all[0]
-        p[:] = p_all[0]
-        return lam, V, (dl_all[0] if derivatives else None)
-    lam, V = np.concatenate(lam_all), np.concatenate(V_all)
-    p[:] = np.concatenate(p_all)  # values moved off det E = 0, in place
-    return lam, V, (np.concatenate(dl_all) if derivatives else None)
+        start = 0
+        for i, m, _ in members:
+            sl = slice(start, start + m.shape[0])
+            start += m.shape[0]
+            r = requests[i]
+            li = lam[sl]
+            if not np.all(np.isfinite(li)):
+                prob = r.pts.problem
+                bad = r.p[~np.all(np.isfinite(li), axis=1)][0]
+                out[i] = ValueError(
+                    f"{prob.label}: the eigenvalues at {prob.parameter}={bad:g} are not "
+                    "finite: the model has no meaning there (choose another range)"
+                )
+                continue
+            out[i] = r.pts.finish(r.p, li, V[sl], dl[sl] if d and r.derivatives else None)
+    return out
+
+
+def _judge_all(requests):
+    """Serve :class:`_Judge` requests of one or many problems with one :func:`_judge`
+    call per shape (the cells of all of them side by side)."""
+    out = [None] * len(requests)
+    groups = {}
+    for i, r in enumerate(requests):
+        Wa, dla = r.args[5], r.args[7]
+        groups.setdefault((Wa.shape[1:], dla is None), []).append(i)
+    for idx in groups.values():
+        if len(idx) == 1:
+            out[idx[0]] = _judge(*requests[idx[0]].args)
+            continue
+        cols = list(zip(*(requests[i].args for i in idx)))
+        args = [np.concatenate(c) if c[0] is not None else None for c in cols[1:]]
+        perm, doubt, flip, sev = _judge(None, *args)
+        start = 0
+        for i in idx:
+            c = requests[i].args[1].shape[0]
+            sl = slice(start, start + c)
+            start += c
+            out[i] = (perm[sl], doubt[sl], flip[sl], sev[sl])
+    return out
+
+
+def _drive(gens):
+    """Run continuations (generators of :class:`_Eval`/:class:`_Judge` requests) in
+    lockstep: every round, the requests of all of them are served together."""
+    results = [None] * len(gens)
+    pending = {}
+
+    def advance(i, value):
+        g = gens[i]
+        try:
+            req = g.throw(value) if isinstance(value, BaseException) else g.send(value)
+        except StopIteration as stop:
+            results[i] = stop.value
+            return
+        pending[i] = req
+
+    for i in range(len(gens)):
+        advance(i, None)
+    while pending:
+        current = list(pending.items())
+        pending.clear()
+        ev = [(i, r) for i, r in current if isinstance(r, _Eval)]
+        ju = [(i, r) for i, r in current if isinstance(r, _Judge)]
+        if ev:
+            for (i, _), res in zip(ev, _evaluate([r for _, r in ev])):
+                advance(i, res)
+        if ju:
+            for (i, _), res in zip(ju, _judge_all([r for _, r in ju])):
+                advance(i, res)
+    return results
 
 
 def _dlam_grid(lam, V, dM, real=True):
@@ -676,9 +776,8 @@ class _Points:
         self.G = (groups[:, None] == self.names[None, :]).astype(float)
         self.evaluations = 0
 
-    def evaluate(self, p, derivatives=True):
-        """Eigenpairs at ``p``: ``lam, V, W`` (weighted unit vectors), label indices, dλ."""
-        lam, V, dl = _eig_batch(self.problem, p, derivatives)
+    def finish(self, p, lam, V, dl):
+        """``lam, V, W`` (weighted unit vectors), label indices and dλ at values ``p``."""
         self.evaluations += p.size
         w = np.asarray(self.problem.weights(p), dtype=float)  # (k, m)
         T = self.problem.transform
@@ -810,7 +909,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     ----------
     problem : Problem
     grid : array_like
-        Increasing starting values (at least 3): only a start, cells that are not
+        Increasing starting values (at least 2): only a start, cells that are not
         continuable are subdivided (module notes).
     xtol_rel : float
         Relative tolerance of every crossing, in ``(0, 1)``.
@@ -823,10 +922,64 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     -------
     StabilityResult
     """
+    return continuation_many(
+        [problem], [grid], xtol_rel=xtol_rel, ranges=[range_], stacklevel=stacklevel + 1
+    )[0]
+
+
+def continuation_many(problems, grids, *, xtol_rel=XTOL_REL, ranges=None, stacklevel=2):
+    """:func:`continuation` of several problems at once, in lockstep.
+
+    The continuations are independent (each gives exactly the result of
+    :func:`continuation` alone); their evaluations and cell tests of one round are served
+    together, one batched LAPACK call for all the problems whose matrices have the same
+    size, so that many small problems (a parameter study) cost little more than their
+    eigenvalues.
+
+    Parameters
+    ----------
+    problems : sequence of Problem
+    grids : sequence of array_like
+        One starting grid per problem (or one shared by all).
+    xtol_rel : float
+        Relative tolerance of every crossing, in ``(0, 1)``.
+    ranges : sequence of (float, float) or None, optional
+        :attr:`StabilityResult.U_range` of each result (default the grids' ends).
+    stacklevel : int
+        Of the warnings, counted from the caller of this function.
+
+    Returns
+    -------
+    list of StabilityResult
+        In the order of ``problems``.
+    """
     xtol_rel = check_xtol_rel(xtol_rel)
-    grid = np.array(grid, dtype=float)
-    if grid.ndim != 1 or grid.size < 2 or np.any(np.diff(grid) <= 0):
-        raise ValueError("grid must be a 1-D increasing array of at least 2 values")
+    problems = list(problems)
+    grids = list(grids)
+    if len(grids) == 1 and len(problems) != 1:
+        grids = grids * len(problems)
+    ranges = [None] * len(problems) if ranges is None else list(ranges)
+    if len(grids) != len(problems) or len(ranges) != len(problems):
+        raise ValueError(
+            f"one grid and range per problem: {len(problems)} problems, {len(grids)} "
+            f"grids, {len(ranges)} ranges"
+        )
+    checked = []
+    for g in grids:
+        g = np.array(g, dtype=float)
+        if g.ndim != 1 or g.size < 2 or np.any(np.diff(g) <= 0):
+            raise ValueError("grid must be a 1-D increasing array of at least 2 values")
+        checked.append(g)
+    # frames between a warning and this function's caller: the continuation's generator,
+    # the driver's advance() and _drive(), and this function
+    gens = [
+        _continue(p, g, xtol_rel, r, stacklevel + 3) for p, g, r in zip(problems, checked, ranges)
+    ]
+    return _drive(gens)
+
+
+def _continue(problem, grid, xtol_rel, range_, stacklevel):
+    """The continuation of one problem, as a generator of requests to :func:`_drive`."""
     pts = _Points(problem)
     k = grid.size
 
@@ -837,7 +990,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     prev = None
     for s in range(0, k, CHUNK):
         q = grid[s : s + CHUNK]
-        lam, V, W, lab, dl = pts.evaluate(q)
+        lam, V, W, lab, dl = yield _Eval(pts, q)
         if dl is None:
             dl = np.zeros((0,) + lam.shape[1:])
         if prev is not None:
@@ -850,7 +1003,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
             lam_c, W_c, V_c, dl_c, off = lam, W, V, dl, s
         p_c = grid[off : s + q.size]
         has = dl_c.shape[0] > 0
-        perm, doubt, flip, sev = _judge(
+        perm, doubt, flip, sev = yield _Judge(
             problem,
             p_c[:-1],
             p_c[1:],
@@ -914,7 +1067,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
         rounds += 1
         inner = [_split(chains[c]["p"][j], chains[c]["p"][j + 1], m) for c, j, m in todo]
         mids = np.concatenate(inner)
-        lam, V, W, lab, dl = pts.evaluate(mids)
+        lam, V, W, lab, dl = yield _Eval(pts, mids)
         new_points += mids.size
         starts = np.cumsum([0] + [len(x) for x in inner])
         # insert from the right so earlier indices of the same chain stay valid
@@ -950,7 +1103,7 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
             pb_l.append(ch["p"][j + 1])
             where.append((c, j))
         arr = np.array
-        perm, doubt, flip, sev = _judge(
+        perm, doubt, flip, sev = yield _Judge(
             problem,
             arr(pa_l),
             arr(pb_l),
@@ -1033,9 +1186,11 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     lab_t = pts.names[np.take_along_axis(LAB, order, 1)]
 
     # ---------------------------------------------------------------- 4. crossings
-    crossings = _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel)
+    crossings = yield from _refine(
+        problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
+    )
     count = unstable_count(L)
-    intervals = _intervals(pts, P, count, crossings, range_)
+    intervals = yield from _intervals(pts, P, count, crossings, range_)
     start = []
     for j in np.nonzero(unstable(lam_t[0]))[0]:
         l0 = lam_t[0, j]
@@ -1089,6 +1244,8 @@ def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
             dict(
                 a=P[cell],
                 b=P[cell + 1],
+                a0=P[cell],
+                b0=P[cell + 1],
                 fa=None,
                 fb=None,
                 la=la,
@@ -1141,9 +1298,12 @@ def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
         if not live:
             break
         x = np.array([it["next"] for it in live])
-        _evaluate_safely(problem, pts, live, x, xtol_rel)
+        yield from _evaluate_safely(problem, pts, live, x, xtol_rel)
         for it in live:
             _step(it, xtol_rel)
+    for it in items:
+        if it["singular"] and it["done"] and problem.derivative is not None:
+            it["x"] = _polish_singular(problem, it["x"], it["a0"], it["b0"])
     out = []
     for it in items:
         if not it["done"]:
@@ -1203,6 +1363,32 @@ def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
     return dedup
 
 
+def _polish_singular(problem, x, a, b):
+    """A root of ``det E`` located to rounding: Newton on ``det E`` alone.
+
+    The step is ``-1/tr(E⁻¹ E')`` (``d det E/dp = det E tr(E⁻¹E')``); no eigenvalues are
+    needed, so the few steps cost microseconds.  The located value is kept if a step
+    leaves the bracket ``[a, b]`` or does not converge.
+    """
+    y = x
+    for _ in range(8):
+        q = np.array([y])
+        E, dE = problem.matrices(q)[0][0], problem.derivative(q)[0][0]
+        try:
+            t = float(np.trace(np.linalg.solve(E, dE)))
+        except np.linalg.LinAlgError:  # exactly singular: the root itself
+            return y
+        if not (math.isfinite(t) and t != 0):
+            return x
+        yn = y - 1.0 / t
+        if not a <= yn <= b:
+            return x
+        if abs(yn - y) <= 4 * np.finfo(float).eps * abs(y):
+            return yn
+        y = yn
+    return x
+
+
 def _evaluate_safely(problem, pts, live, x, xtol_rel):
     """:func:`_evaluate_iterates`, stepping off values where the model is undefined.
 
@@ -1210,17 +1396,17 @@ def _evaluate_safely(problem, pts, live, x, xtol_rel):
     iterate that lands there is moved by half the tolerance into the bracket.
     """
     try:
-        return _evaluate_iterates(problem, pts, live, x)
+        return (yield from _evaluate_iterates(problem, pts, live, x))
     except ValueError:
         if len(live) > 1:
             for it, xi in zip(live, x):
-                _evaluate_safely(problem, pts, [it], np.array([xi]), xtol_rel)
+                yield from _evaluate_safely(problem, pts, [it], np.array([xi]), xtol_rel)
             return None
         it, xi = live[0], float(x[0])
         for j in range(1, 4):
             nudged = xi - 0.5**j * xtol_rel * abs(xi) * (1 if xi > it["a"] else -1)
             try:
-                return _evaluate_iterates(problem, pts, live, np.array([nudged]))
+                return (yield from _evaluate_iterates(problem, pts, live, np.array([nudged])))
             except ValueError:
                 continue
         raise
@@ -1229,7 +1415,7 @@ def _evaluate_safely(problem, pts, live, x, xtol_rel):
 def _evaluate_iterates(problem, pts, live, x):
     """Eigenpairs at the iterates; select each item's branch; ``f`` and ``df/dp``."""
     asked = x.copy()  # det E = 0 exactly: the eigenpairs are taken just beside it
-    lam, V, W, lab, dl = pts.evaluate(x, derivatives=True)
+    lam, V, W, lab, dl = yield _Eval(pts, x, True)
     if any(it["singular"] for it in live):
         E0 = problem.matrices(asked)[0]
         der = problem.derivative(x) if problem.derivative is not None else None
@@ -1252,8 +1438,7 @@ def _evaluate_iterates(problem, pts, live, x):
             pred = it["la"] + t * (it["lb"] - it["la"])
             Wi = W[i]
             mac = (
-                np.abs(it["Wa"].conj() @ Wi) ** 2 * (1 - t)
-                + np.abs(it["Wb"].conj() @ Wi) ** 2 * t
+                np.abs(it["Wa"].conj() @ Wi) ** 2 * (1 - t) + np.abs(it["Wb"].conj() @ Wi) ** 2 * t
             )
             scale = abs(it["la"]) + abs(it["lb"]) + 1e-300
             cost = (1 - mac) + np.abs(lam[i] - pred) / scale
@@ -1403,8 +1588,7 @@ def _intervals(pts, P, count, crossings, range_):
             missing.append(s)
     if missing:
         mids = np.array([0.5 * (edges[s] + edges[s + 1]) for s in missing])
-        lam = _eig_batch(pts.problem, mids)[0]
-        pts.evaluations += mids.size
+        lam = (yield _Eval(pts, mids, False))[0]
         for s, cnt in zip(missing, unstable_count(lam)):
             stable[s] = cnt == 0
     out = []

@@ -46,7 +46,7 @@ from .continuation import (
     StabilityResult,
     StableInterval,
     check_grid_size,
-    continuation,
+    continuation_many,
 )
 
 __all__ = [
@@ -54,6 +54,7 @@ __all__ = [
     "StableInterval",
     "StabilityResult",
     "stability",
+    "stability_many",
     "speed_problem",
     "eigenvalues",
     "default_speed_range",
@@ -195,21 +196,69 @@ def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_RE
     >>> round(res.flutter_speed, 3), res.flutter.mode
     (75.281, 'flap')
     """
-    if speeds is None:
-        if U_range is None:
-            U_range = default_speed_range(model)
-        U_min, U_max = check_speed_range(*U_range)
-        U = np.linspace(U_min, U_max, check_grid_size(n))
-    else:
+    return stability_many([model], U_range, n, speeds=speeds, xtol_rel=xtol_rel, stacklevel=3)[0]
+
+
+def stability_many(
+    models, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL, stacklevel=2
+):
+    """:func:`stability` of many models at once (a parameter study), in lockstep.
+
+    Every model gets exactly the result :func:`stability` gives it alone; their
+    continuations share the batched LAPACK calls of each round
+    (:func:`~aeroservo.analysis.continuation.continuation_many`), which is what makes a
+    study of many small models fast.
+
+    Parameters
+    ----------
+    models : sequence of Model
+        Or any objects with the interface of the module notes.
+    U_range : (float, float), optional
+        Lowest and highest speed [m/s]; default :func:`default_speed_range` of each model.
+    n : int
+        Number of speeds of the starting grid (at least 3); only a start.
+    speeds : array_like, optional
+        Explicit increasing starting grid instead of ``U_range``/``n``.
+    xtol_rel : float
+        Relative tolerance of the crossing speeds, in ``(0, 1)``.
+    stacklevel : int
+        Of the warnings, as for :func:`warnings.warn` called here (2: the caller).
+
+    Returns
+    -------
+    list of StabilityResult
+        In the order of ``models``.
+    """
+    models = list(models)
+    grids, ranges = [], []
+    if speeds is not None:
         U = np.asarray(speeds, dtype=float)
         if U.ndim != 1 or U.size < 3 or np.any(np.diff(U) <= 0):
             raise ValueError("speeds must be a 1-D increasing array of at least 3 speeds")
-        U_min, U_max = check_speed_range(U[0], U[-1])
-    if isinstance(model, Model):  # say where the theory has no meaning (docs/theory.md §5)
-        warn_degeneracies(model, (U_min, U_max), stacklevel=2)
-    _check_resolvable(model, U_min)
-    res = continuation(speed_problem(model), U, xtol_rel=xtol_rel, range_=(U_min, U_max))
-    div = model.divergence_speed() if hasattr(model, "divergence_speed") else None
-    rev = model.reversal_speed() if hasattr(model, "reversal_speed") else None
-    res.divergence_static, res.reversal = div, rev
-    return res
+        rng = check_speed_range(U[0], U[-1])
+    elif U_range is not None:
+        rng = check_speed_range(*U_range)
+        U = np.linspace(*rng, check_grid_size(n))
+    else:
+        check_grid_size(n)
+    for model in models:
+        if speeds is None and U_range is None:
+            rng = check_speed_range(*default_speed_range(model))
+            U = np.linspace(*rng, n)
+        if isinstance(model, Model):  # say where the theory has no meaning (§5)
+            warn_degeneracies(model, rng, stacklevel=stacklevel)
+        _check_resolvable(model, rng[0])
+        grids.append(U.copy())
+        ranges.append(rng)
+    results = continuation_many(
+        [speed_problem(m) for m in models],
+        grids,
+        xtol_rel=xtol_rel,
+        ranges=ranges,
+        stacklevel=stacklevel,
+    )
+    for model, res in zip(models, results):
+        div = model.divergence_speed() if hasattr(model, "divergence_speed") else None
+        rev = model.reversal_speed() if hasattr(model, "reversal_speed") else None
+        res.divergence_static, res.reversal = div, rev
+    return results

@@ -48,7 +48,7 @@ from .continuation import (
     lower_limit,
     upper_limit,
 )
-from .stability import stability
+from .stability import stability_many
 
 __all__ = ["sweep", "analyse", "set_parameter", "SweepPoint", "SweepResult", "Progress"]
 
@@ -172,10 +172,11 @@ def _tolerance(xtol_rel, xtol, U_max):
 def analyse(models, U_range=(1.0, 300.0), n=DEFAULT_N, *, speeds=None, xtol_rel=None, xtol=None):
     """Stability of many models: stable intervals, crossings, unstable-at-start.
 
-    Each model goes through :func:`aeroservo.analysis.stability.stability` (the
-    continuation engine: batched pencil eigenpairs, MAC tracking, subdivision of the cells
-    that are not continuable, Newton refinement) on the same starting grid; this function
-    only packs the results for the sweep.
+    The models go through :func:`aeroservo.analysis.stability.stability_many` (the
+    continuation engine in lockstep: batched pencil eigenpairs of all the models, MAC
+    tracking, subdivision of the cells that are not continuable, Newton refinement) on the
+    same starting grid, each with the result :func:`~aeroservo.analysis.stability.stability`
+    gives it alone; this function only packs the results for the sweep.
 
     Parameters
     ----------
@@ -203,8 +204,7 @@ def analyse(models, U_range=(1.0, 300.0), n=DEFAULT_N, *, speeds=None, xtol_rel=
     U = _speed_grid(U_range, n, speeds)
     tol = _tolerance(xtol_rel, xtol, U[-1])
     out = []
-    for model in models:
-        r = stability(model, speeds=U, xtol_rel=tol)
+    for r in stability_many(models, speeds=U, xtol_rel=tol, stacklevel=3):
         out.append((tuple(r.stable_intervals), tuple(r.crossings), tuple(r.unstable_at_start)))
     return out
 
