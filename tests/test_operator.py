@@ -115,3 +115,36 @@ def test_accepted_newton_step_meets_the_tolerance():
             assert abs(c.value - d.value) <= 1e-10 * d.value
             if c.kind == "flutter":
                 assert abs(c.frequency - d.frequency) <= 1e-8 * d.frequency
+
+
+def test_lockstep_gives_each_problem_its_own_result():
+    """stability_many serves the evaluations of many problems in shared LAPACK calls; each
+    result equals the problem's own stability() (eigenvalues bit for bit: LAPACK works
+    matrix by matrix), across matrix sizes (rigid 7x7, flap 9x9) and grids."""
+    from aeroservo.analysis.stability import stability, stability_many
+
+    models = [
+        reference_model("rigid"),
+        reference_model("heave", omega_ratio=7.5),
+        reference_model("dp_029"),
+        reference_model("aoa_34", t_half=0.004),
+        reference_model("flap", omega_ratio=2.0),
+    ]
+    many = stability_many(models, (1.0, 300.0), 40)
+    for m, r in zip(models, many):
+        alone = stability(m, (1.0, 300.0), 40)
+        assert np.array_equal(alone.U, r.U)
+        assert np.array_equal(alone.eigenvalues, r.eigenvalues)
+        assert [(c.kind, c.value) for c in alone.crossings] == [
+            (c.kind, c.value) for c in r.crossings
+        ]
+        assert alone.evaluations == r.evaluations
+
+
+def test_lockstep_error_names_the_model():
+    from aeroservo.analysis.stability import stability_many
+
+    with pytest.raises(ValueError, match="speeds must be"):
+        stability_many([reference_model("flap")], speeds=[1.0, 2.0])
+    with pytest.raises(ValueError, match="one grid and range per problem"):
+        C.continuation_many([None, None], [np.arange(3.0)] * 3)

@@ -657,21 +657,43 @@ def _evaluate(requests):
                     for s in range(0, M.shape[0], CHUNK)
                 ]
             )
-        start = 0
+        finite = np.isfinite(lam).all(axis=1)
+        start, ok, slices = 0, [], []
         for i, m, _ in members:
             sl = slice(start, start + m.shape[0])
             start += m.shape[0]
             r = requests[i]
-            li = lam[sl]
-            if not np.all(np.isfinite(li)):
+            if not finite[sl].all():
                 prob = r.pts.problem
-                bad = r.p[~np.all(np.isfinite(li), axis=1)][0]
+                bad = r.p[~finite[sl]][0]
                 out[i] = ValueError(
                     f"{prob.label}: the eigenvalues at {prob.parameter}={bad:g} are not "
                     "finite: the model has no meaning there (choose another range)"
                 )
                 continue
-            out[i] = r.pts.finish(r.p, li, V[sl], dl[sl] if d and r.derivatives else None)
+            ok.append(i)
+            slices.append(sl)
+        # weighted vectors and labels in one pass for the problems of one structure
+        by_struct = {}
+        for i, sl in zip(ok, slices):
+            by_struct.setdefault(requests[i].pts.struct, []).append((i, sl))
+        for part in by_struct.values():
+            if len(part) == len(members):  # the whole batch: no gathering needed
+                Vp, lp_ = V, lam
+            else:
+                rows = np.concatenate([np.arange(sl.start, sl.stop) for _, sl in part])
+                Vp, lp_ = V[rows], lam[rows]
+            pts0 = requests[part[0][0]].pts
+            w = np.concatenate([requests[i].pts.weights_at(requests[i].p) for i, _ in part])
+            W, labels = pts0.weighted(Vp, w)
+            at = 0
+            for i, sl in part:
+                r, k = requests[i], sl.stop - sl.start
+                cut = slice(at, at + k)
+                at += k
+                r.pts.evaluations += k
+                dli = dl[sl] if d and r.derivatives else None
+                out[i] = (lp_[cut], Vp[cut], W[cut], labels[cut], dli)
     return out
 
 
@@ -775,19 +797,24 @@ class _Points:
         # group membership matrix (m, g): energies of all groups in one product
         self.G = (groups[:, None] == self.names[None, :]).astype(float)
         self.evaluations = 0
+        # problems with this key share keep, transform and groups (batched together)
+        T = problem.transform
+        self.struct = (problem.keep, problem.groups, None if T is None else id(T))
 
-    def finish(self, p, lam, V, dl):
-        """``lam, V, W`` (weighted unit vectors), label indices and dλ at values ``p``."""
-        self.evaluations += p.size
-        w = np.asarray(self.problem.weights(p), dtype=float)  # (k, m)
+    def weights_at(self, p):
+        """The state weights ``(k, m)`` at values ``p``."""
+        return np.asarray(self.problem.weights(p), dtype=float)
+
+    def weighted(self, V, w):
+        """Weighted unit vectors ``W`` (k, m, n) and label indices (k, n) of ``V``."""
         T = self.problem.transform
         X = V if T is None else T @ V
         W = X[:, self.keep, :] * w[:, :, None]
         a2 = W.real**2 + W.imag**2
         nrm = np.sqrt(a2.sum(axis=1, keepdims=True))
         W /= np.where(nrm > 0, nrm, 1.0)
-        labels = np.argmax(np.swapaxes(a2, 1, 2) @ self.G, axis=-1)  # (k, n) group index
-        return lam, V, W, labels, dl
+        labels = np.argmax(np.swapaxes(a2, 1, 2) @ self.G, axis=-1)  # group index
+        return W, labels
 
 
 def _match(Wa, Wb, la, lb):
