@@ -1183,11 +1183,8 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
             Ls.append(np.array(ch["lam"][:-1]))
             LABs.append(np.array(ch["lab"][:-1], dtype=np.intp).reshape(-1, lam_g.shape[1]))
             PERMs.append(np.array(ch["perm"]))
-            for j, fl in enumerate(ch["flip"]):
-                for r in np.nonzero(fl)[0]:
-                    cand.append(
-                        (at + j, r, ch["W"][j], ch["W"][j + 1], ch["dl"][j], ch["dl"][j + 1])
-                    )
+            for j, r in zip(*np.nonzero(np.array(ch["flip"]))):
+                cand.append((at + j, r, ch["W"][j], ch["W"][j + 1], ch["dl"][j], ch["dl"][j + 1]))
             at += len(ch["perm"])
             prev = c + 1
         Ps.append(grid[prev:])
@@ -1200,13 +1197,15 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
         P, L = np.concatenate(Ps), np.concatenate(Ls)
         LAB, PERM = np.concatenate(LABs), np.concatenate(PERMs).astype(np.intp)
     nb = L.shape[1]
-    # compose the cell permutations (on lists: numpy indexing per value costs more)
-    o = np.lexsort((-L[0].imag, L[0].real)).tolist()
-    rows = [o]
-    for pr in PERM[: len(P) - 1].tolist():
-        o = [pr[j] for j in o]
-        rows.append(o)
-    order = np.array(rows, dtype=np.intp).reshape(len(P), nb)
+    # compose the cell permutations: order[i] = PERM[i-1][order[i-1]], as an inclusive
+    # scan of the composition (Hillis-Steele: log2 of the number of values in steps)
+    order = np.empty((len(P), nb), dtype=np.intp)
+    order[0] = np.lexsort((-L[0].imag, L[0].real))
+    order[1:] = PERM[: len(P) - 1]
+    d = 1
+    while d < len(P):
+        order[d:] = np.take_along_axis(order[d:], order[:-d], axis=1)
+        d *= 2
     branch_of = np.empty_like(order)  # eigen index at point i -> column
     np.put_along_axis(branch_of, order, np.arange(nb)[None, :], 1)
     lam_t = np.take_along_axis(L, order, 1)
