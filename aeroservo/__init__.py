@@ -53,6 +53,7 @@ _LAZY = {
     "closed_loop": "model.blocks",
     # analysis
     "stability": "analysis.stability",
+    "stability_many": "analysis.stability",
     "StabilityResult": "analysis.stability",
     "Crossing": "analysis.stability",
     "StableInterval": "analysis.stability",
