@@ -762,7 +762,7 @@ def _dlam_grid(lam, V, dM, real=True):
     inverse instead of a complex one (``real``: ``M`` is real).  NaN where ``V`` is
     singular (defective).
     """
-    if not real or np.iscomplexobj(dM):
+    if not real or np.iscomplexobj(dM) or lam.shape[0] <= 16:  # few: fewer calls
         try:
             return np.einsum("kji,kij->kj", np.linalg.inv(V), dM @ V)
         except np.linalg.LinAlgError:
