@@ -72,7 +72,7 @@ def test_operator_branches_and_errors():
 @pytest.mark.parametrize("name", ["rigid", "heave", "dp_08"])
 def test_slopes_against_finite_differences(name):
     model = reference_model(name)
-    U = np.linspace(20.0, 250.0, 12)
+    U = np.linspace(20.0, 250.0, 24)  # more than 16 values: the real-arithmetic path
     M, dM = model.pencil.operator(U, derivative=True)
     lam, V = np.linalg.eig(M)
     dl = C._dlam_grid(lam, V, dM)
