@@ -179,7 +179,8 @@ def test_study_refuses_a_directory_with_results(tmp_path, capsys):
     assert sorted(os.listdir(new)) == ["flap_stiffness.csv", "flap_stiffness.png"]
 
 
-def test_ctrl_c_ends_with_130_and_leaves_no_file(tmp_path):
+@pytest.mark.parametrize("delay", [0.0, 0.1, 0.2, 0.3])  # in the imports and in the sweep
+def test_ctrl_c_ends_with_130_and_leaves_no_file(tmp_path, delay):
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     out = tmp_path / "r.json"
     env = dict(os.environ, PYTHONPATH=root)
@@ -193,7 +194,7 @@ def test_ctrl_c_ends_with_130_and_leaves_no_file(tmp_path):
     )
     try:
         proc.stdout.readline()  # the header: the computation has started
-        time.sleep(0.3)
+        time.sleep(delay)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)
     finally:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 
 from .._version import __version__
@@ -66,15 +67,41 @@ def main(argv=None) -> int:
     -------
     int
     """
+    interrupted = []
+
+    def on_sigint(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+
+    try:  # record Ctrl-C: an interrupt inside an import surfaces as an ImportError
+        previous = signal.signal(signal.SIGINT, on_sigint)
+    except ValueError:  # not the main thread: leave the handler alone
+        previous = None
+    try:
+        return _main(argv, interrupted)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
+
+
+def _interrupted():
+    print("aeroservo: interrupted", file=sys.stderr)
+    return 130
+
+
+def _main(argv, interrupted):
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except KeyboardInterrupt:
-        print("aeroservo: interrupted", file=sys.stderr)
-        return 130
+        return _interrupted()
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        return _interrupted()
     except (ValueError, TypeError) as exc:  # bad input: one clear line, no traceback
+        if interrupted:
+            return _interrupted()
         msg = " ".join(str(exc).split())
         print(f"aeroservo: error: {msg}", file=sys.stderr)
         return 2
@@ -83,12 +110,8 @@ def main(argv=None) -> int:
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
-    except ImportError as exc:  # a missing optional dependency: one line
+    except (ImportError, OSError) as exc:  # a missing dependency, a refusal of the system
+        if interrupted:  # Ctrl-C inside an extension's import or a system call
+            return _interrupted()
         print(f"aeroservo: error: {exc}", file=sys.stderr)
         return 1
-    except OSError as exc:  # the system refused (disk full, permissions): one line
-        print(f"aeroservo: error: {exc}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("aeroservo: interrupted", file=sys.stderr)
-        return 130
