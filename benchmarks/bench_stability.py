@@ -7,6 +7,10 @@
 (b) For all seven configurations, against rebuilding the python-control ``interconnect``
     closed loop (:func:`aeroservo.model.blocks.closed_loop`) and taking its eigenvalues at
     every grid speed (no tracking, no refinement: the baseline does less).
+(c) Where the time of one sweep goes, each part as a multiple of the floor: the grid's
+    eigenpairs, their slopes ``dλ/dU`` (T.119), the weighted vectors and labels, the cell
+    tests (MAC matching, continuability), and the rest (subdivision, refinement,
+    bookkeeping: the sweep minus the four).
 
 Best of 5 runs each, in this process; the ratios are what to quote.
 
@@ -18,7 +22,8 @@ import time
 
 import numpy as np
 
-from aeroservo.analysis.stability import stability
+from aeroservo.analysis import continuation as C
+from aeroservo.analysis.stability import speed_problem, stability
 from aeroservo.model.blocks import closed_loop
 from aeroservo.paper.reference import CONFIGURATIONS, reference_model
 
@@ -76,5 +81,37 @@ def main(n=200):
     )
 
 
+def breakdown(n):
+    U = np.linspace(*U_RANGE, n)
+    print()
+    print(f"(c) where one sweep's time goes, n = {n}, as multiples of the floor")
+    print(
+        f"{'configuration':<10} {'grid eig':>8} {'slopes':>7} {'vectors':>8} {'cells':>6} {'rest':>6}"
+    )
+    for name in CONFIGURATIONS:
+        model = reference_model(name)
+        prob = speed_problem(model)
+        pts = C._Points(prob)
+        M, dM = prob.operator(U, True)
+        lam, V = np.linalg.eig(M)
+        w = pts.weights_at(U)
+        W, _ = pts.weighted(V, w)
+        dl = C._dlam_grid(lam, V, dM)
+        f = floor(model, U)
+        t_eig = best_of(lambda: np.linalg.eig(prob.operator(U, False)[0]))[0]
+        t_dl = best_of(lambda: C._dlam_grid(lam, V, prob.operator(U, True)[1]))[0]
+        t_w = best_of(lambda: pts.weighted(V, pts.weights_at(U)))[0]
+        t_j = best_of(
+            lambda: C._judge(None, U[:-1], U[1:], lam[:-1], lam[1:], W[:-1], W[1:], dl[:-1], dl[1:])
+        )[0]
+        total = best_of(lambda: stability(model, U_RANGE, n))[0]
+        rest = total - t_eig - t_dl - t_w - t_j
+        print(
+            f"{name:<10} {t_eig / f:8.2f} {t_dl / f:7.2f} {t_w / f:8.2f} {t_j / f:6.2f} "
+            f"{rest / f:6.2f}"
+        )
+
+
 if __name__ == "__main__":
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
+    breakdown(int(sys.argv[1]) if len(sys.argv) > 1 else 200)

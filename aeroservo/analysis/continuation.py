@@ -1202,9 +1202,10 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
     order = np.empty((len(P), nb), dtype=np.intp)
     order[0] = np.lexsort((-L[0].imag, L[0].real))
     order[1:] = PERM[: len(P) - 1]
-    d = 1
+    d, flat = 1, order.reshape(-1)
+    base = np.arange(len(P))[:, None] * nb  # row offsets into the flat array
     while d < len(P):
-        order[d:] = np.take_along_axis(order[d:], order[:-d], axis=1)
+        order[d:] = flat[order[:-d] + base[d:]]
         d *= 2
     branch_of = np.empty_like(order)  # eigen index at point i -> column
     np.put_along_axis(branch_of, order, np.arange(nb)[None, :], 1)
@@ -1243,10 +1244,11 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
 
 def _normalise(v, w_keep, keep):
     """Unit eigenvector with its largest weighted component real and positive."""
-    j = int(np.argmax(np.abs(v[keep] * w_keep)))
-    ph = v[keep][j] / abs(v[keep][j]) if abs(v[keep][j]) > 0 else 1.0
-    v = v / ph
-    return v / np.linalg.norm(v)
+    vk = v[keep]
+    j = int(np.argmax(np.abs(vk * w_keep)))
+    a = abs(vk[j])
+    v = v * (a / vk[j]) if a > 0 else v.copy()
+    return v / math.sqrt(float(np.vdot(v, v).real))
 
 
 def _refine(problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel):
@@ -1599,17 +1601,18 @@ def _intervals(pts, P, count, crossings, range_):
     ends = [None] + list(crossings) + [None]
     stable = np.zeros(len(edges) - 1, dtype=bool)
     missing = []
+    cuts = np.searchsorted(P, edges, side="right"), np.searchsorted(P, edges, side="left")
+    last = len(edges) - 2
     for s in range(len(edges) - 1):
-        # a grid value strictly inside the segment tells its count
-        i0 = np.searchsorted(P, edges[s], side="right")
-        i1 = np.searchsorted(P, edges[s + 1], side="left")
-        inside = np.arange(i0, i1)
-        if s == 0:
-            inside = np.r_[0, inside] if count.size else inside
-        if s == len(edges) - 2:
-            inside = np.r_[inside, len(P) - 1]
-        if inside.size:
-            stable[s] = count[inside[len(inside) // 2]] == 0
+        # a value strictly inside the segment tells its count (the first segment also
+        # owns the first value, the last one the last value): the middle one of them
+        i0, i1 = int(cuts[0][s]), int(cuts[1][s + 1])
+        if s == 0 and count.size:
+            i0 = 0
+        if s == last:
+            i1 = len(P)
+        if i1 > i0:
+            stable[s] = count[i0 + (i1 - i0) // 2] == 0
         else:
             missing.append(s)
     if missing:

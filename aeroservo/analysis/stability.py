@@ -133,8 +133,12 @@ def _check_resolvable(model, U_min):
     mode is smaller than the rounding of the eigenvalues (``eps ‖E⁻¹A‖``): stability has
     no numerical meaning there.
     """
-    E, A = _pencil(model)(np.array([U_min]))[:2]
-    M = np.linalg.solve(E[0], A[0])
+    pencil = _pencil(model)
+    if hasattr(pencil, "operator"):
+        M = pencil.operator(np.array([U_min]))[0][0]
+    else:
+        E, A = pencil(np.array([U_min]))[:2]
+        M = np.linalg.solve(E[0], A[0])
     lam = np.linalg.eigvals(M)
     noise = ROUNDING_MARGIN * np.finfo(float).eps * np.linalg.norm(M)
     bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
