@@ -24,8 +24,6 @@ __all__ = [
     "check_int",
     "check_speed_range",
     "as_speeds",
-    "positive_arg",
-    "nonnegative_arg",
 ]
 
 
@@ -145,26 +143,3 @@ def as_speeds(U):
     if U.ndim != 1 or not np.all(np.isfinite(U)) or np.any(U <= 0):
         raise ValueError(f"flow speeds U0 must be finite and > 0 m/s, got {U!r}")
     return U
-
-
-def _number_arg(text, ok, allowed):
-    """argparse type: a float for which ``ok(value)`` holds (``allowed`` says what)."""
-    import argparse
-
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not ok(v):
-        raise argparse.ArgumentTypeError(f"must be {allowed}, got {text}")
-    return v
-
-
-def positive_arg(text):
-    """argparse type: a float > 0."""
-    return _number_arg(text, lambda v: v > 0, "> 0")
-
-
-def nonnegative_arg(text):
-    """argparse type: a float >= 0."""
-    return _number_arg(text, lambda v: v >= 0, ">= 0")

@@ -7,8 +7,7 @@
 from __future__ import annotations
 
 import importlib
-import importlib.abc
-import importlib.util
+import importlib.machinery
 import sys
 import types
 import warnings
@@ -55,12 +54,16 @@ class _Shim(types.ModuleType):
         return sorted(names)
 
 
-class _Finder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+class _Finder:
+    """Meta path finder and loader of the old paths (the protocols of
+    ``importlib.abc.MetaPathFinder`` and ``Loader``, without importing ``importlib.abc``,
+    which loads ``importlib.resources``: most of the cost of ``import aeroservo``)."""
+
     def find_spec(self, fullname, path=None, target=None):
         pkg, _, old = fullname.partition(".")
         if pkg != "aeroservo" or old not in OLD_MODULES:
             return None
-        return importlib.util.spec_from_loader(fullname, self)
+        return importlib.machinery.ModuleSpec(fullname, self)
 
     def create_module(self, spec):
         mod = _Shim(spec.name)

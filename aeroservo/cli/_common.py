@@ -1,5 +1,10 @@
 """What the subcommands share: the section-file argument, output paths, result tables.
 
+Registering the subcommands' arguments (:func:`aeroservo.cli.build_parser`, on every
+command) needs only this module and the standard library: the names offered as choices are
+the light constants below, not imports of :mod:`aeroservo.paper` (tests check that they
+equal the paper's), and the argument types are plain ``float`` checks.
+
 Output paths are checked before anything is computed (:func:`check_outputs`); all files of
 one run are written under temporary names and renamed into place together at the end
 (:class:`Outputs`), so a failed or interrupted run leaves no partial file.
@@ -15,8 +20,40 @@ import math
 import os
 import tempfile
 
+#: :data:`aeroservo.paper.reference.CONFIGURATIONS`, for ``--config`` (no numerics loaded).
+CONFIGURATIONS = ("rigid", "flap", "heave", "aoa_le", "aoa_34", "dp_029", "dp_08")
+#: :data:`aeroservo.paper.reference.CONTROLLERS`, for ``--controller``.
+CONTROLLERS = CONFIGURATIONS[2:]
+#: The keys of :data:`aeroservo.paper.studies.STUDIES`, for ``aeroservo study NAME``.
+STUDIES = ("flap_stiffness", "controllers", "control_lag", "divergence_reversal")
+#: The studies' numbers 1-4 as names (the aliases of :func:`aeroservo.paper.studies.run_study`).
+STUDY_ALIASES = {str(i + 1): name for i, name in enumerate(STUDIES)}
+
 #: Figure formats matplotlib writes without extra packages.
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff")
+
+
+def _number_arg(text, ok, allowed):
+    """argparse type: a float for which ``ok(value)`` holds (``allowed`` says what)."""
+    import argparse
+
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not ok(v):
+        raise argparse.ArgumentTypeError(f"must be {allowed}, got {text}")
+    return v
+
+
+def positive_arg(text):
+    """argparse type: a float > 0."""
+    return _number_arg(text, lambda v: v > 0, "> 0")
+
+
+def nonnegative_arg(text):
+    """argparse type: a float >= 0."""
+    return _number_arg(text, lambda v: v >= 0, ">= 0")
 
 
 def add_file_argument(p, required=True):

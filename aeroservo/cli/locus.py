@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .._checks import positive_arg
+from ._common import positive_arg
 
 DESCRIPTION = (
     "Root locus of the file's controller gain multiplier k at one flow speed (k = 1: the "

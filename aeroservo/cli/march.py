@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .._checks import positive_arg
+from ._common import positive_arg
 
 DESCRIPTION = (
     "Integrate the file's closed loop in time at one flow speed from a small pitch "

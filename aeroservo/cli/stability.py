@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .._checks import nonnegative_arg, positive_arg
+from ._common import nonnegative_arg, positive_arg
 
 DESCRIPTION = (
     "Stability limits (stable intervals, flutter, divergence, reversal) of the case in "
@@ -60,8 +60,7 @@ def stability_table(results, labels=None) -> str:
 
 def add_arguments(p):
     """Arguments of ``aeroservo stability``."""
-    from ..paper.reference import CONFIGURATIONS
-    from ._common import add_file_argument, add_output_arguments
+    from ._common import CONFIGURATIONS, add_file_argument, add_output_arguments
 
     add_file_argument(p, required=False)
     p.add_argument(

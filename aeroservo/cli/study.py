@@ -10,11 +10,11 @@ DESCRIPTION = (
 
 def add_arguments(p):
     """Arguments of ``aeroservo study``."""
-    from ..paper.studies import _ALIASES, STUDIES
+    from ._common import STUDIES, STUDY_ALIASES
 
     p.add_argument(
         "name",
-        choices=("all",) + tuple(STUDIES) + tuple(_ALIASES),
+        choices=("all",) + STUDIES + tuple(STUDY_ALIASES),
         help="flap_stiffness (1), controllers (2), control_lag (3), "
         "divergence_reversal (4), or all",
     )

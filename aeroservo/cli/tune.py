@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .._checks import nonnegative_arg as nonneg
-from .._checks import positive_arg as positive
+from ._common import nonnegative_arg as nonneg
+from ._common import positive_arg as positive
 
 DESCRIPTION = (
     "Ziegler-Nichols tuning of the gain of the controller in FILE, or of a Table 1 "
@@ -13,8 +13,7 @@ DESCRIPTION = (
 
 def add_arguments(p):
     """Arguments of ``aeroservo tune``."""
-    from ..paper.reference import CONTROLLERS
-    from ._common import add_file_argument, add_output_arguments
+    from ._common import CONTROLLERS, add_file_argument, add_output_arguments
 
     add_file_argument(p, required=False)
     p.add_argument(

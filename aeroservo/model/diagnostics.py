@@ -41,6 +41,7 @@ import warnings
 
 import numpy as np
 
+from .._assign import greedy_assignment
 from .._checks import check_positive, check_scalar, check_speed_range
 from ..errors import DegenerateModelWarning
 
@@ -128,8 +129,6 @@ def _k_reasons(model, U_min, U_max):
 
 
 def _pencil_reasons(model, U_min, U_max):
-    from scipy.optimize import linear_sum_assignment
-
     out = []
     U = np.array(sorted({U_min, U_max}))
     try:
@@ -157,8 +156,11 @@ def _pencil_reasons(model, U_min, U_max):
         if not (np.all(np.isfinite(lp)) and np.all(np.isfinite(ld))):
             out.append(f"ill-conditioned pencil: non-finite eigenvalues at U0 = {u:.4g} m/s")
             continue
-        r, c = linear_sum_assignment(np.abs(lp[:, None] - ld[None, :]))
-        err = float(np.max(np.abs(lp[r] - ld[c])))
+        # Pairs the two sets, which agree to rounding unless the pencil is the problem;
+        # cheapest first is then exact, and when they do not agree the error is large
+        # under any pairing (aeroservo._assign).
+        c = greedy_assignment(np.abs(lp[:, None] - ld[None, :]))
+        err = float(np.max(np.abs(lp - ld[c])))
         osc = ld[np.abs(ld.imag) > 1e-9 * np.abs(ld)]
         if osc.size == 0:
             continue

@@ -208,8 +208,6 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
     axes : ndarray, shape (2 * rows, ncols)
         Frequency axes on even rows, damping axes on odd rows.
     """
-    import matplotlib.pyplot as plt
-
     results = list(results)
     labels = list(labels) if labels is not None else [r.label for r in results]
     n = len(results)
@@ -217,7 +215,9 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
     nrows = int(np.ceil(n / ncols))
     with rc_context():
         size = (3.6 * ncols + 0.6, 4.2 * nrows + 1.4)
-        if fig is None:
+        if fig is None:  # pyplot only for a new figure (a given one may be pyplot-free)
+            import matplotlib.pyplot as plt
+
             fig = plt.figure(figsize=size, layout="constrained")
         else:
             fig.set_size_inches(*size)

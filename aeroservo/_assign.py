@@ -1,0 +1,63 @@
+"""A one-to-one assignment of small cost matrices, cheapest free pairs first.
+
+:func:`greedy_assignment` pairs the rows and columns of a square cost matrix by walking its
+entries from the cheapest up and keeping every pair whose row and column are both still
+free.  It is not the optimal (Hungarian) assignment of
+``scipy.optimize.linear_sum_assignment`` in general, but it is exact where the package uses
+it: pairing two sets of eigenvalues (or eigenvectors) that should agree, either to rounding
+or to a small step of a continuation.  There every element has one partner much closer than
+any other element, the cheapest entry of the whole matrix is such a true pair, and removing
+it leaves a smaller problem of the same kind, so cheapest-first finds exactly the true
+pairs.  When the two sets do *not* agree, no assignment is "right", and what the caller
+measures from the pairs (the largest distance) is large whichever pairing is taken.
+
+It needs only numpy, so the callers do not load scipy (about 0.3 s of imports) for a
+9x9 matrix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["greedy_assignment"]
+
+
+def greedy_assignment(cost):
+    """A one-to-one assignment of the rows of ``cost`` to its columns, cheapest first.
+
+    The entries are visited in increasing order (``numpy.argsort`` of the flattened
+    matrix); an entry ``(i, j)`` is kept when neither row ``i`` nor column ``j`` has a pair
+    yet.  The result is the optimal assignment whenever each row's true partner is
+    cheaper than every other entry of its row and column that is still free (module notes);
+    otherwise it is a valid, possibly suboptimal, one-to-one assignment.
+
+    Parameters
+    ----------
+    cost : array_like, shape (n, n)
+        Real costs (e.g. distances between two sets of ``n`` eigenvalues); no NaN.
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (n,)
+        ``out[i]`` is the column assigned to row ``i`` (a permutation of ``0..n-1``).
+
+    Examples
+    --------
+    >>> greedy_assignment([[0.1, 5.0], [0.2, 3.0]]).tolist()
+    [0, 1]
+    """
+    cost = np.asarray(cost, dtype=float)
+    if cost.ndim != 2 or cost.shape[0] != cost.shape[1]:
+        raise ValueError(f"cost must be a square matrix, got shape {cost.shape}")
+    n = cost.shape[0]
+    out = [-1] * n
+    used = [False] * n
+    left = n
+    for flat in np.argsort(cost, axis=None).tolist():
+        i, j = divmod(flat, n)
+        if out[i] < 0 and not used[j]:
+            out[i], used[j] = j, True
+            left -= 1
+            if not left:  # every row assigned: the rest of the order changes nothing
+                break
+    return np.array(out, dtype=int)

@@ -1,0 +1,108 @@
+"""What the command line and the package load, and the small assignment they use instead
+of scipy's.
+
+Independent sources: the interpreter's own record of the loaded modules (``sys.modules``
+of a fresh process), the paper layer's constants (the command line's light copies must
+equal them), and ``scipy.optimize.linear_sum_assignment`` (the optimal assignment, which
+the cheapest-first one must reproduce on sets that agree to rounding).
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.optimize import linear_sum_assignment
+
+from aeroservo._assign import greedy_assignment
+from aeroservo.cli import _common
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+HEAVY = ("numpy", "scipy", "control", "matplotlib", "aeroservo.paper", "aeroservo.analysis")
+
+
+def _loaded(code):
+    """Top-level names of the modules a fresh interpreter has loaded after ``code``."""
+    env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    script = code + "\nimport json, sys\nprint(json.dumps(sorted(sys.modules)))"
+    out = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, check=True
+    ).stdout
+    return set(json.loads(out.splitlines()[-1]))
+
+
+def _has(mods, prefix):
+    return any(m == prefix or m.startswith(prefix + ".") for m in mods)
+
+
+# --------------------------------------------------------------------------- what is loaded
+def test_building_the_parser_loads_no_numerics():
+    mods = _loaded("from aeroservo.cli import build_parser\nbuild_parser()")
+    assert [h for h in HEAVY if _has(mods, h)] == []
+
+
+def test_stability_table_loads_no_scipy_control_or_matplotlib():
+    code = (
+        "import contextlib, io\nfrom aeroservo.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n    main(['stability'])"
+    )
+    mods = _loaded(code)
+    assert _has(mods, "numpy") and _has(mods, "aeroservo.analysis.stability")
+    assert [h for h in ("scipy", "control", "matplotlib") if _has(mods, h)] == []
+
+
+def test_stability_plot_adds_only_matplotlib_without_pyplot(tmp_path):
+    png = tmp_path / "s.png"
+    code = (
+        "import contextlib, io\nfrom aeroservo.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    main(['stability', '--plot', {str(png)!r}])"
+    )
+    mods = _loaded(code)
+    assert png.stat().st_size > 10_000
+    assert _has(mods, "matplotlib") and "matplotlib.backends.backend_agg" in mods
+    assert [h for h in ("scipy", "control", "matplotlib.pyplot") if _has(mods, h)] == []
+
+
+# --------------------------------------------------------------------------- light constants
+def test_cli_names_equal_the_paper_constants():
+    from aeroservo.paper import reference, studies
+
+    assert _common.CONFIGURATIONS == reference.CONFIGURATIONS
+    assert _common.CONTROLLERS == reference.CONTROLLERS
+    assert _common.STUDIES == tuple(studies.STUDIES)
+    assert _common.STUDY_ALIASES == studies._ALIASES
+
+
+# --------------------------------------------------------------------------- assignment
+def test_greedy_assignment_is_the_optimum_on_sets_that_agree():
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        n = int(rng.integers(1, 13))
+        a = rng.normal(size=n) * 50 + 1j * rng.normal(size=n) * 300
+        perm = rng.permutation(n)
+        b = a[perm] * (1 + 1e-12 * rng.normal(size=n))  # the same set, to rounding
+        cost = np.abs(a[:, None] - b[None, :])
+        _, col = linear_sum_assignment(cost)
+        got = greedy_assignment(cost)
+        assert got.dtype.kind == "i"
+        assert np.array_equal(got, col)
+        assert np.array_equal(b[got], b[np.argsort(perm)])
+
+
+def test_greedy_assignment_is_a_permutation():
+    rng = np.random.default_rng(3)
+    for n in range(0, 10):
+        got = greedy_assignment(rng.random((n, n)))
+        assert sorted(got.tolist()) == list(range(n))
+
+
+def test_greedy_assignment_takes_the_cheapest_pair_first():
+    # the optimum (total 5.0 + 0.2) pairs row 0 with column 1; cheapest-first keeps (0, 0)
+    cost = [[0.1, 5.0], [0.2, 6.0]]
+    assert greedy_assignment(cost).tolist() == [0, 1]
+    assert linear_sum_assignment(cost)[1].tolist() == [1, 0]
+    with pytest.raises(ValueError, match="square"):
+        greedy_assignment(np.ones((2, 3)))
