@@ -5,6 +5,10 @@ numpy cannot read as real numbers) raises :class:`TypeError`; a real number out 
 (NaN, infinite, negative, outside an interval) raises :class:`ValueError`.  Both name the
 parameter, the value and what is allowed, so that bad input never reaches numpy as a NaN or
 a cryptic traceback.
+
+A plain ``float`` (or ``numpy.float64``), the common case of every dataclass field, takes a
+fast path with :mod:`math` instead of numpy: the same checks, messages and return values,
+at a tenth of the cost (models are built by the hundred in a sweep).
 """
 
 from __future__ import annotations
@@ -25,6 +29,10 @@ __all__ = [
     "check_speed_range",
     "as_speeds",
 ]
+
+
+#: The types of the fast path (module notes): one real number, no numpy call needed.
+_FLOATS = (float, np.float64)
 
 
 def _kind(value) -> str:
@@ -59,6 +67,10 @@ def check_real(name, value):
 
 
 def _finite(name, value):
+    if type(value) in _FLOATS:
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        return value
     arr = check_real(name, value)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite, got {value!r}")
@@ -74,6 +86,10 @@ def check_finite(name, value):
 def check_scalar(name, value):
     """``value`` as a finite ``float``: TypeError unless one real number, ValueError if
     NaN or infinite."""
+    if type(value) in _FLOATS:
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        return float(value)
     arr = check_real(name, value)
     if arr.ndim != 0 and arr.size != 1:
         raise TypeError(f"{name} must be one real number, got {value!r} (shape {arr.shape})")
@@ -87,7 +103,8 @@ def check_scalar(name, value):
 def check_positive(name, value):
     """Raise unless ``value`` is a finite number > 0."""
     arr = _finite(name, value)
-    if not np.all(arr > 0):
+    ok = arr > 0 if type(arr) in _FLOATS else np.all(arr > 0)
+    if not ok:
         raise ValueError(f"{name} must be > 0, got {value!r}")
     return value
 
@@ -95,7 +112,8 @@ def check_positive(name, value):
 def check_nonnegative(name, value):
     """Raise unless ``value`` is a finite number >= 0."""
     arr = _finite(name, value)
-    if not np.all(arr >= 0):
+    ok = arr >= 0 if type(arr) in _FLOATS else np.all(arr >= 0)
+    if not ok:
         raise ValueError(f"{name} must be >= 0, got {value!r}")
     return value
 
@@ -103,7 +121,11 @@ def check_nonnegative(name, value):
 def check_in_open_interval(name, value, lo, hi, what):
     """Raise unless ``lo < value < hi``; ``what`` describes the interval to the user."""
     arr = _finite(name, value)
-    if not np.all((lo < arr) & (arr < hi)):
+    if type(arr) in _FLOATS and type(lo) in _FLOATS and type(hi) in _FLOATS:
+        inside = lo < arr < hi
+    else:
+        inside = np.all((lo < arr) & (arr < hi))
+    if not inside:
         raise ValueError(f"{name}={value!r} must lie inside {what}: {lo} < {name} < {hi}")
     return value
 
@@ -139,7 +161,10 @@ def check_speed_range(U_min, U_max, name="speed range"):
 
 def as_speeds(U):
     """Flow speeds as a 1-D float array; raise unless every one is finite and > 0 m/s."""
-    U = np.atleast_1d(check_real("flow speeds U0", U))
+    if type(U) is np.ndarray and U.dtype == np.float64 and U.ndim == 1:
+        U = U.astype(float)  # the engine's arrays: a copy, as check_real makes
+    else:
+        U = np.atleast_1d(check_real("flow speeds U0", U))
     if U.ndim != 1 or not np.all(np.isfinite(U)) or np.any(U <= 0):
         raise ValueError(f"flow speeds U0 must be finite and > 0 m/s, got {U!r}")
     return U

@@ -8,6 +8,7 @@ the cheapest-first one must reproduce on sets that agree to rounding).
 """
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -106,3 +107,28 @@ def test_greedy_assignment_takes_the_cheapest_pair_first():
     assert linear_sum_assignment(cost)[1].tolist() == [1, 0]
     with pytest.raises(ValueError, match="square"):
         greedy_assignment(np.ones((2, 3)))
+
+
+# --------------------------------------------------------------------------- fast paths
+@pytest.mark.parametrize(
+    "check",
+    ["check_scalar", "check_finite", "check_positive", "check_nonnegative", "interval"],
+)
+def test_float_fast_path_of_the_checks_equals_the_numpy_path(check, monkeypatch):
+    from aeroservo import _checks
+
+    def call(value):
+        func = getattr(_checks, check, None)
+        try:
+            if check == "interval":
+                return ("ok", _checks.check_in_open_interval("x", value, -1.0, 1.0, "(-1, 1)"))
+            return ("ok", func("x", value))
+        except (TypeError, ValueError) as exc:
+            return (type(exc).__name__, str(exc))
+
+    values = [0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 3.0, -2.5, 1e-300, math.inf, -math.inf, math.nan]
+    values += [np.float64(v) for v in values]
+    fast = [call(v) for v in values]
+    monkeypatch.setattr(_checks, "_FLOATS", ())
+    slow = [call(v) for v in values]
+    assert [(k, type(r), r) for k, r in fast] == [(k, type(r), r) for k, r in slow]

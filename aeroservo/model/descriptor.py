@@ -300,8 +300,9 @@ class Model:
     def n_states(self) -> int:
         return 2 * self.nq + self.nz + len(self.lag_flaps)
 
-    @property
+    @cached_property
     def basis(self) -> Basis:
+        """The column slices of the signal basis (:class:`Basis`)."""
         return Basis(self.nq, self.nz, max(self.nf, 1))
 
     @property
@@ -394,11 +395,19 @@ class Model:
         """
         if self.flap is None:
             raise ValueError("the pressure sensor needs a flap (the rigid airfoil has none)")
+        # Kept per sensor point: the Δp controller's gains ask for it at every evaluation.
+        memo = self.__dict__.setdefault("_pressure_at", {})
+        key = float(eps_p) if type(eps_p) in (float, np.float64) else None
+        if key is not None and key in memo:
+            return memo[key]
         if isinstance(self.flap, Flaps):
             sensor = mode_sensor_integrals(self.flap.shapes, eps_p)
         else:
             sensor = sensor_integrals(self.flap.shape, eps_p)
-        return pressure_coefficients(self.section, self.integrals, sensor)
+        pc = pressure_coefficients(self.section, self.integrals, sensor)
+        if key is not None:
+            memo[key] = pc
+        return pc
 
     # ------------------------------------------------------------------ signal rows
     def rows(self, U) -> dict:
@@ -440,17 +449,9 @@ class Model:
         F += (Uc * lc.n_w)[:, :, None] * w_eff[:, None, :]
 
         rows = {"w34": w34, "w_eff": w_eff, "F": F}
-        sensors = {}
-        for i, d in enumerate(self.dof_names):
-            r = zero.copy()
-            r[:, B.q.start + i] = 1.0
-            sensors[d] = r
-            r = zero.copy()
-            r[:, B.qd.start + i] = 1.0
-            sensors[f"{d}_dot"] = r
         beta_set = np.zeros((k, B.nf, B.size))
         for c in self.controllers:
-            own = dict(sensors)
+            own = {}
             if "alpha_ctrl" in c.signals:
                 own["alpha_ctrl"] = self.aoa_row(U, c.eps_ctrl)
                 rows.setdefault("alpha_ctrl", own["alpha_ctrl"])
@@ -460,7 +461,12 @@ class Model:
                 rows.setdefault("dp", own["dp"])
             contrib = zero.copy()
             for sig, g in c.gains(self, U).items():
-                contrib += g[:, None] * own[sig]
+                if sig in own:
+                    r = own[sig]
+                else:  # a displacement or velocity sensor: a one in its column
+                    r = zero.copy()
+                    r[:, self._sensor_columns[sig]] = 1.0
+                contrib += g[:, None] * r
             beta_set += c.weights(self.nf)[None, :, None] * contrib[:, None, :]
         rows["beta_set"] = beta_set
         beta_cmd = beta_set.copy()
@@ -468,6 +474,15 @@ class Model:
             beta_cmd[:, j, B.boff + j] += 1.0
         rows["beta_cmd"] = beta_cmd
         return rows
+
+    @cached_property
+    def _sensor_columns(self):
+        """Basis column of each displacement and velocity sensor (``y``, ``y_dot``, ...)."""
+        B, out = self.basis, {}
+        for i, d in enumerate(self.dof_names):
+            out[d] = B.q.start + i
+            out[f"{d}_dot"] = B.qd.start + i
+        return out
 
     def aoa_row(self, U, eps_ctrl):
         """``α_ctrl = α - ẏ/U0 + (b/U0)(ε_ctrl - ε_ea) α̇ + w_g/U0`` (paper P.18).
@@ -568,7 +583,7 @@ class Model:
                 R[:, :, Bs.bc + j] -= kc[:, j]
             else:  # β_ctrl,j = β_cmd,j, substituted exactly
                 R -= kc[None, :, j, None] * rows["beta_cmd"][:, j][:, None, :]
-        xcols = self._state_columns()
+        xcols = self._xcols
         ucols = [Bs.boff + j for j in range(Bs.nf)] + [Bs.wg]
         E = np.zeros((k, n, n))
         A = np.zeros((k, n, n))
@@ -615,6 +630,14 @@ class Model:
 
     def _state_columns(self):
         """Basis columns of the states ``[q̇, q, z, β_ctrl,j (lagged)]``."""
+        return self._xcols.tolist()
+
+    @cached_property
+    def _xcols(self):
+        """:meth:`_state_columns` as an index array (the descriptor's fancy indexing)."""
+        return np.array(self._state_columns_of(), dtype=np.intp)
+
+    def _state_columns_of(self):
         Bs = self.basis
         cols = list(range(Bs.qd.start, Bs.qd.stop)) + list(range(Bs.q.start, Bs.q.stop))
         cols += list(range(Bs.z.start, Bs.z.stop))

@@ -128,6 +128,22 @@ def _k_reasons(model, U_min, U_max):
     return out
 
 
+def _eigenvalues(E, A):
+    """Eigenvalues of ``E⁻¹A`` for each matrix of the stacks (one LAPACK call each for the
+    stack, the same routines and so the same values as matrix by matrix), or ``None``
+    for a matrix whose solve or eigenvalues fail."""
+    try:
+        return list(np.linalg.eigvals(np.linalg.solve(E, A)))
+    except np.linalg.LinAlgError:  # find which (rare): one at a time
+        out = []
+        for Ei, Ai in zip(E, A):
+            try:
+                out.append(np.linalg.eigvals(np.linalg.solve(Ei, Ai)))
+            except np.linalg.LinAlgError:
+                out.append(None)
+        return out
+
+
 def _pencil_reasons(model, U_min, U_max):
     out = []
     U = np.array(sorted({U_min, U_max}))
@@ -136,22 +152,25 @@ def _pencil_reasons(model, U_min, U_max):
         Ed, Ad, _ = model.descriptor(U)
     except (ValueError, np.linalg.LinAlgError):
         return out
+    # Both speeds at once (a stack is one LAPACK call per routine, the same values as
+    # matrix by matrix): equilibrated condition numbers of E, then the eigenvalues of the
+    # pencil and of the descriptor at the speeds where E is well conditioned.
+    d = np.sqrt(np.abs(np.diagonal(Ed, axis1=1, axis2=2)))
+    d[d == 0] = 1.0
+    with np.errstate(all="ignore"):
+        conds = np.linalg.cond(Ed / d[:, :, None] / d[:, None, :])
+    good = [i for i, c in enumerate(conds) if np.isfinite(c) and c <= COND_MAX]
+    lams = _eigenvalues(np.concatenate([Ep[good], Ed[good]]), np.concatenate([Ap[good], Ad[good]]))
     for i, u in enumerate(U):
-        d = np.sqrt(np.abs(np.diag(Ed[i])))
-        d[d == 0] = 1.0
-        Es = Ed[i] / d[:, None] / d[None, :]
-        with np.errstate(all="ignore"):
-            cond = np.linalg.cond(Es)
-        if not np.isfinite(cond) or cond > COND_MAX:
+        cond = conds[i]
+        if i not in good:
             out.append(
                 f"ill-conditioned pencil: the mass matrix E at U0 = {u:.4g} m/s has a "
                 f"condition number {cond:.3g} (equilibrated) above {COND_MAX:g}"
             )
             continue
-        try:
-            lp = np.linalg.eigvals(np.linalg.solve(Ep[i], Ap[i]))
-            ld = np.linalg.eigvals(np.linalg.solve(Ed[i], Ad[i]))
-        except np.linalg.LinAlgError:
+        lp, ld = lams[good.index(i)], lams[len(good) + good.index(i)]
+        if lp is None or ld is None:
             continue
         if not (np.all(np.isfinite(lp)) and np.all(np.isfinite(ld))):
             out.append(f"ill-conditioned pencil: non-finite eigenvalues at U0 = {u:.4g} m/s")
@@ -173,6 +192,23 @@ def _pencil_reasons(model, U_min, U_max):
                 "the sign of the damping, and so stability, is not resolved"
             )
     return out
+
+
+def _eigenvalues(E, A):
+    """Eigenvalues of ``E⁻¹A`` for each matrix of the stacks, ``None`` where the solve or
+    the eigenvalue routine fails (then found one matrix at a time)."""
+    if not len(E):
+        return []
+    try:
+        return list(np.linalg.eigvals(np.linalg.solve(E, A)))
+    except np.linalg.LinAlgError:
+        out = []
+        for Ei, Ai in zip(E, A):
+            try:
+                out.append(np.linalg.eigvals(np.linalg.solve(Ei, Ai)))
+            except np.linalg.LinAlgError:
+                out.append(None)
+        return out
 
 
 def degeneracies(model, U_range=None) -> list:
