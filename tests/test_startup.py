@@ -132,3 +132,35 @@ def test_float_fast_path_of_the_checks_equals_the_numpy_path(check, monkeypatch)
     monkeypatch.setattr(_checks, "_FLOATS", ())
     slow = [call(v) for v in values]
     assert [(k, type(r), r) for k, r in fast] == [(k, type(r), r) for k, r in slow]
+
+
+# --------------------------------------------------------------------------- one evaluation
+def _models():
+    from aeroservo.model.controllers import AngleOfAttack, PressureDifference
+    from aeroservo.model.descriptor import Model
+    from aeroservo.model.section import Flaps
+    from aeroservo.model.shapes import PolynomialShape, cubic_flap
+    from aeroservo.paper.reference import CONFIGURATIONS, reference_model, reference_section
+
+    out = [reference_model(c, omega_ratio=r) for c in CONFIGURATIONS for r in (1.3, 7.0)]
+    out.append(reference_model("dp_029", t_half=0.004))
+    sec, _ = reference_section()
+    shapes = (cubic_flap(0.6), PolynomialShape(0.85, (0.0, 0.0, -0.3)))
+    fl = Flaps.from_mass_distribution(shapes, sec.b, (300.0, 500.0), lambda e: 2.0 + 0 * e)
+    ctrl = (PressureDifference(0.1, -0.5, flap=1), AngleOfAttack(0.5, 0.5, flap=(1.0, 0.3)))
+    out.append(Model(sec, fl, controller=ctrl, t_half=(0.002, 0.0)))
+    return out
+
+
+@pytest.mark.parametrize("U", [(1.0, 300.0), (0.63,), (2.5, 1e4)])
+def test_pencil_and_descriptor_in_one_evaluation_equal_two_calls(U):
+    # the diagnostic fits the pencil from the descriptor at its nodes and at the ends
+    # together; the values must be those of the cached pencil and descriptor, bit for bit
+    U = np.array(U)
+    for one, two in zip(_models(), _models()):
+        pencil, got = one._pencil_and_descriptor(U)
+        assert one.pencil is pencil
+        ref = two.pencil
+        assert np.array_equal(pencil.coef, ref.coef) and pencil.shapes == ref.shapes
+        for a, b in zip(got, two.descriptor(U)):
+            assert np.array_equal(a, b)

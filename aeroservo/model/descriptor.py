@@ -254,7 +254,7 @@ class Model:
                 self.pressure_at(c.eps_p)
 
     # ------------------------------------------------------------------ sizes and names
-    @property
+    @cached_property
     def flaps(self) -> tuple:
         """The flap modes (``()`` for the rigid airfoil)."""
         if self.flap is None:
@@ -286,7 +286,7 @@ class Model:
         th = self.t_half
         return th if isinstance(th, tuple) else (th,) * self.nf
 
-    @property
+    @cached_property
     def lag_flaps(self) -> tuple:
         """Indices of the flap modes whose actuator has a lag state (``t½ > 0``)."""
         return tuple(j for j, t in enumerate(self.t_halves) if t > 0)
@@ -624,9 +624,35 @@ class Model:
         entry) from :meth:`descriptor` at five speeds ``U_ref · 2^j`` (powers of two, exact
         in floating point), ``U_ref = b ω_α``.
         """
+        return LaurentPencil.fit(self.descriptor, self._pencil_nodes())
+
+    def _pencil_nodes(self):
+        """The speeds of the fit of :attr:`pencil`, ``U_ref · 4^j``, ``j = -2..2``."""
         U_ref = self.section.b * self.section.omega_alpha
-        nodes = U_ref * 4.0 ** np.arange(-2, 3)
-        return LaurentPencil.fit(self.descriptor, nodes)
+        return U_ref * 4.0 ** np.arange(-2, 3)
+
+    def _pencil_and_descriptor(self, U):
+        """``(pencil, descriptor(U))`` with one evaluation of the descriptor, not two.
+
+        When :attr:`pencil` is not fitted yet, the descriptor is evaluated at its nodes and
+        at ``U`` in one call and the pencil fitted from the first part.  The descriptor is
+        computed speed by speed (every operation is elementwise in ``U0``), so the values
+        are those of the two separate calls, bit for bit; a subclass with its own
+        ``descriptor`` or ``pencil`` gets the two calls.
+        """
+        cls = type(self)
+        if (
+            "pencil" in self.__dict__
+            or cls.descriptor is not Model.descriptor
+            or cls.pencil is not Model.pencil
+        ):
+            return self.pencil, self.descriptor(U)
+        nodes = self._pencil_nodes()
+        D = self.descriptor(np.concatenate([nodes, as_speeds(U)]))
+        k = nodes.size
+        pencil = LaurentPencil.fit(lambda _: tuple(M[:k] for M in D), nodes)
+        self.__dict__["pencil"] = pencil  # as the cached property stores it
+        return pencil, tuple(M[k:] for M in D)
 
     def _state_columns(self):
         """Basis columns of the states ``[q̇, q, z, β_ctrl,j (lagged)]``."""
@@ -664,9 +690,15 @@ class Model:
 
     def _state_scale(self, U):
         """:meth:`state_scale` for a checked 1-D float array ``U`` (the engine's values)."""
-        s = np.tile(self._scale_base, (U.size, 1))
-        s[:, 2 * self.nq : 2 * self.nq + self.nz] = 1.0 / U[:, None]
+        base = self._scale_base
+        s = np.empty((U.size, base.size))
+        s[:] = base
+        s[:, self._wake_columns] = 1.0 / U[:, None]
         return s
+
+    @cached_property
+    def _wake_columns(self):
+        return slice(2 * self.nq, 2 * self.nq + self.nz)
 
     @cached_property
     def _scale_base(self):

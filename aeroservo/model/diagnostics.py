@@ -36,6 +36,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 
@@ -44,6 +45,7 @@ import numpy as np
 from .._assign import greedy_assignment
 from .._checks import check_positive, check_scalar, check_speed_range
 from ..errors import DegenerateModelWarning
+from .descriptor import Model
 
 __all__ = [
     "MU_MAX",
@@ -67,16 +69,32 @@ PENCIL_TOL = 1e-2
 COND_MAX = 1e13
 
 
+def _umax_of(shape):
+    """``max |ū|`` on the flap (257 points), 0 if not finite."""
+    eps = np.linspace(shape.eps_hp, 1.0, 257)
+    with np.errstate(all="ignore"):
+        u = np.abs(np.asarray(shape.u(eps), dtype=float))
+    return float(np.max(u)) if u.size and np.all(np.isfinite(u)) else 0.0
+
+
+_umax_cached = functools.lru_cache(maxsize=256)(_umax_of)
+
+
+def _umax(shape):
+    """:func:`_umax_of`, kept per (hashable, frozen) shape: a sweep shares one shape."""
+    try:
+        hash(shape)
+    except TypeError:
+        return _umax_of(shape)
+    return _umax_cached(shape)
+
+
 def _flap_reasons(model):
     s = model.section
     out = []
     for j, flap in enumerate(model.flaps):
         which = "flap" if model.nf == 1 else f"flap mode {j + 1}"
-        shape = flap.shape
-        eps = np.linspace(shape.eps_hp, 1.0, 257)
-        with np.errstate(all="ignore"):
-            u = np.abs(np.asarray(shape.u(eps), dtype=float))
-        umax = float(np.max(u)) if u.size and np.all(np.isfinite(u)) else 0.0
+        umax = _umax(flap.shape)
         if umax == 0.0:
             out.append(
                 f"vanishing flap: the mode shape of the {which} is zero on the whole flap "
@@ -148,8 +166,11 @@ def _pencil_reasons(model, U_min, U_max):
     out = []
     U = np.array(sorted({U_min, U_max}))
     try:
-        Ep, Ap, _ = model.pencil(U)
-        Ed, Ad, _ = model.descriptor(U)
+        if isinstance(model, Model):  # the pencil's fit and the check in one evaluation
+            pencil, (Ed, Ad, _) = model._pencil_and_descriptor(U)
+        else:
+            pencil, (Ed, Ad, _) = model.pencil, model.descriptor(U)
+        Ep, Ap, _ = pencil(U)
     except (ValueError, np.linalg.LinAlgError):
         return out
     # Both speeds at once (a stack is one LAPACK call per routine, the same values as
@@ -228,7 +249,10 @@ def degeneracies(model, U_range=None) -> list:
     list of str
         One sentence per reason (module notes); empty when none applies.
     """
-    if not all(hasattr(model, a) for a in ("section", "flap", "pencil", "descriptor")):
+    # (a Model passes without computing its cached pencil: _pencil_reasons fits it)
+    if not isinstance(model, Model) and not all(
+        hasattr(model, a) for a in ("section", "flap", "pencil", "descriptor")
+    ):
         raise TypeError(f"model must be a Model, got {type(model).__name__}")
     s = model.section
     out = []
@@ -253,8 +277,6 @@ def degeneracies(model, U_range=None) -> list:
 def _speed_reasons(model, U_min, U_max):
     """:func:`_k_reasons` and :func:`_pencil_reasons`; once per range for a Model (it is
     immutable, like its cached pencil, and every sweep of it checks them again)."""
-    from .descriptor import Model
-
     if not isinstance(model, Model):
         return _k_reasons(model, U_min, U_max) + _pencil_reasons(model, U_min, U_max)
     cache = model.__dict__.setdefault("_speed_reasons", {})
