@@ -68,8 +68,7 @@ def main():
         print(f"  {key:<46} {v / n * 1e6:7.0f} us/model")
     out = total - engine
     print(
-        f"  {'outside the engine':<46} {out / n * 1e6:7.0f} us/model "
-        f"({out / total:.0%} of the run)"
+        f"  {'outside the engine':<46} {out / n * 1e6:7.0f} us/model ({out / total:.0%} of the run)"
     )
 
 
