@@ -1,9 +1,11 @@
 """Command line: ``aeroservo init | stability | locus | march | sweep | tune | validate | study``.
 
 Every subcommand is registered here, from one table (:data:`SUBCOMMANDS`).  Registering
-imports nothing heavy: each subcommand's module under :mod:`aeroservo.cli` adds its
-arguments with ``add_arguments(parser)`` and imports the numerics only in ``run(args)``,
-so ``aeroservo stability`` never loads python-control or matplotlib unless it draws.
+imports nothing heavy (no numpy, nothing of the paper): each subcommand's module under
+:mod:`aeroservo.cli` adds its arguments with ``add_arguments(parser)`` (the names it
+offers come from constants in :mod:`aeroservo.cli._common`) and imports the numerics only
+in ``run(args)``, so ``aeroservo stability`` never loads scipy or python-control, nor
+matplotlib unless it draws.
 """
 
 from __future__ import annotations
