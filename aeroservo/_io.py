@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import json
 import math
 import os
-import tempfile
 
 import numpy as np
 
@@ -69,6 +67,8 @@ class ResultMixin:
 
     def to_json(self, path=None, *, indent=2) -> str:
         """The result as JSON text; written to ``path`` (whole or not at all) if given."""
+        import json
+
         text = json.dumps(self.to_dict(), indent=indent, ensure_ascii=False)
         if path is not None:
             atomic_write(path, text + "\n")
@@ -97,6 +97,8 @@ def atomic_path(path):
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     suffix = os.path.splitext(path)[1]
+    import tempfile  # (json and tempfile are imported where used: results load faster)
+
     fd, tmp = tempfile.mkstemp(prefix=".aeroservo-", suffix=suffix, dir=folder)
     os.close(fd)
     try:

@@ -13,12 +13,8 @@ one run are written under temporary names and renamed into place together at the
 from __future__ import annotations
 
 import contextlib
-import csv
-import io
-import json
 import math
 import os
-import tempfile
 
 #: :data:`aeroservo.paper.reference.CONFIGURATIONS`, for ``--config`` (no numerics loaded).
 CONFIGURATIONS = ("rigid", "flap", "heave", "aoa_le", "aoa_34", "dp_029", "dp_08")
@@ -148,6 +144,10 @@ class Outputs:
 
     def commit(self) -> list:
         """Write everything; return the paths written."""
+        if not self._items:
+            return []
+        import tempfile
+
         temps = []
         try:
             for path, writer in self._items:
@@ -184,6 +184,9 @@ def csv_text(rows, columns=None) -> str:
         columns = []
         for r in rows:
             columns += [k for k in r if k not in columns]
+    import csv
+    import io
+
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n", extrasaction="ignore")
     w.writeheader()
@@ -193,6 +196,8 @@ def csv_text(rows, columns=None) -> str:
 
 
 def json_text(data) -> str:
+    import json
+
     from .._io import to_jsonable
 
     return json.dumps(to_jsonable(data), indent=2, ensure_ascii=False) + "\n"

@@ -160,7 +160,9 @@ def run(args) -> int:
         )
         out.add(outputs["plot"], figure_writer(fig))
     meta = dict(command="stability", file=args.file, U_range_m_s=list(U_range), n=n)
-    out.add_text(outputs.get("json"), json_text(stability_json(results, labels, **meta)))
-    out.add_text(outputs.get("csv"), csv_text(stability_rows(results, labels), STABILITY_COLUMNS))
+    if "json" in outputs:
+        out.add_text(outputs["json"], json_text(stability_json(results, labels, **meta)))
+    if "csv" in outputs:
+        out.add_text(outputs["csv"], csv_text(stability_rows(results, labels), STABILITY_COLUMNS))
     report(out.commit())
     return 0
