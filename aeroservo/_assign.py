@@ -8,8 +8,14 @@ it: pairing two sets of eigenvalues (or eigenvectors) that should agree, either 
 or to a small step of a continuation.  There every element has one partner much closer than
 any other element, the cheapest entry of the whole matrix is such a true pair, and removing
 it leaves a smaller problem of the same kind, so cheapest-first finds exactly the true
-pairs.  When the two sets do *not* agree, no assignment is "right", and what the caller
-measures from the pairs (the largest distance) is large whichever pairing is taken.
+pairs.  (A repeated eigenvalue has several partners within rounding; any pairing among them
+gives distances at rounding level too.)
+
+The pencil diagnostic (:mod:`aeroservo.model.diagnostics`) is that case: the eigenvalues
+of the fast Laurent pencil and of the direct descriptor agree to rounding for a sound
+model, and then the pairs found are the optimal ones.  When they do *not* agree, no
+pairing is "right": the largest distance of the pairs is large under any assignment,
+larger than the tolerance, and the diagnostic warns either way.
 
 It needs only numpy, so the callers do not load scipy (about 0.3 s of imports) for a
 9x9 matrix.
