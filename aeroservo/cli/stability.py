@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .._checks import nonnegative_arg, positive_arg
+from ._common import nonnegative_arg, positive_arg
 
 DESCRIPTION = (
     "Stability limits (stable intervals, flutter, divergence, reversal) of the case in "
@@ -60,8 +60,7 @@ def stability_table(results, labels=None) -> str:
 
 def add_arguments(p):
     """Arguments of ``aeroservo stability``."""
-    from ..paper.reference import CONFIGURATIONS
-    from ._common import add_file_argument, add_output_arguments
+    from ._common import CONFIGURATIONS, add_file_argument, add_output_arguments
 
     add_file_argument(p, required=False)
     p.add_argument(
@@ -161,7 +160,9 @@ def run(args) -> int:
         )
         out.add(outputs["plot"], figure_writer(fig))
     meta = dict(command="stability", file=args.file, U_range_m_s=list(U_range), n=n)
-    out.add_text(outputs.get("json"), json_text(stability_json(results, labels, **meta)))
-    out.add_text(outputs.get("csv"), csv_text(stability_rows(results, labels), STABILITY_COLUMNS))
+    if "json" in outputs:
+        out.add_text(outputs["json"], json_text(stability_json(results, labels, **meta)))
+    if "csv" in outputs:
+        out.add_text(outputs["csv"], csv_text(stability_rows(results, labels), STABILITY_COLUMNS))
     report(out.commit())
     return 0

@@ -36,13 +36,16 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 
 import numpy as np
 
+from .._assign import greedy_assignment
 from .._checks import check_positive, check_scalar, check_speed_range
 from ..errors import DegenerateModelWarning
+from .descriptor import Model
 
 __all__ = [
     "MU_MAX",
@@ -66,16 +69,32 @@ PENCIL_TOL = 1e-2
 COND_MAX = 1e13
 
 
+def _umax_of(shape):
+    """``max |ū|`` on the flap (257 points), 0 if not finite."""
+    eps = np.linspace(shape.eps_hp, 1.0, 257)
+    with np.errstate(all="ignore"):
+        u = np.abs(np.asarray(shape.u(eps), dtype=float))
+    return float(np.max(u)) if u.size and np.all(np.isfinite(u)) else 0.0
+
+
+_umax_cached = functools.lru_cache(maxsize=256)(_umax_of)
+
+
+def _umax(shape):
+    """:func:`_umax_of`, kept per (hashable, frozen) shape: a sweep shares one shape."""
+    try:
+        hash(shape)
+    except TypeError:
+        return _umax_of(shape)
+    return _umax_cached(shape)
+
+
 def _flap_reasons(model):
     s = model.section
     out = []
     for j, flap in enumerate(model.flaps):
         which = "flap" if model.nf == 1 else f"flap mode {j + 1}"
-        shape = flap.shape
-        eps = np.linspace(shape.eps_hp, 1.0, 257)
-        with np.errstate(all="ignore"):
-            u = np.abs(np.asarray(shape.u(eps), dtype=float))
-        umax = float(np.max(u)) if u.size and np.all(np.isfinite(u)) else 0.0
+        umax = _umax(flap.shape)
         if umax == 0.0:
             out.append(
                 f"vanishing flap: the mode shape of the {which} is zero on the whole flap "
@@ -127,38 +146,61 @@ def _k_reasons(model, U_min, U_max):
     return out
 
 
-def _pencil_reasons(model, U_min, U_max):
-    from scipy.optimize import linear_sum_assignment
+def _eigenvalues(E, A):
+    """Eigenvalues of ``E⁻¹A`` for each matrix of the stacks (one LAPACK call each for the
+    stack, the same routines and so the same values as matrix by matrix), or ``None``
+    for a matrix whose solve or eigenvalues fail."""
+    try:
+        return list(np.linalg.eigvals(np.linalg.solve(E, A)))
+    except np.linalg.LinAlgError:  # find which (rare): one at a time
+        out = []
+        for Ei, Ai in zip(E, A):
+            try:
+                out.append(np.linalg.eigvals(np.linalg.solve(Ei, Ai)))
+            except np.linalg.LinAlgError:
+                out.append(None)
+        return out
 
+
+def _pencil_reasons(model, U_min, U_max):
     out = []
     U = np.array(sorted({U_min, U_max}))
     try:
-        Ep, Ap, _ = model.pencil(U)
-        Ed, Ad, _ = model.descriptor(U)
+        if isinstance(model, Model):  # the pencil's fit and the check in one evaluation
+            pencil, (Ed, Ad, _) = model._pencil_and_descriptor(U)
+        else:
+            pencil, (Ed, Ad, _) = model.pencil, model.descriptor(U)
+        Ep, Ap, _ = pencil(U)
     except (ValueError, np.linalg.LinAlgError):
         return out
+    # Both speeds at once (a stack is one LAPACK call per routine, the same values as
+    # matrix by matrix): equilibrated condition numbers of E, then the eigenvalues of the
+    # pencil and of the descriptor at the speeds where E is well conditioned.
+    d = np.sqrt(np.abs(np.diagonal(Ed, axis1=1, axis2=2)))
+    d[d == 0] = 1.0
+    with np.errstate(all="ignore"):
+        conds = np.linalg.cond(Ed / d[:, :, None] / d[:, None, :])
+    good = [i for i, c in enumerate(conds) if np.isfinite(c) and c <= COND_MAX]
+    lams = _eigenvalues(np.concatenate([Ep[good], Ed[good]]), np.concatenate([Ap[good], Ad[good]]))
     for i, u in enumerate(U):
-        d = np.sqrt(np.abs(np.diag(Ed[i])))
-        d[d == 0] = 1.0
-        Es = Ed[i] / d[:, None] / d[None, :]
-        with np.errstate(all="ignore"):
-            cond = np.linalg.cond(Es)
-        if not np.isfinite(cond) or cond > COND_MAX:
+        cond = conds[i]
+        if i not in good:
             out.append(
                 f"ill-conditioned pencil: the mass matrix E at U0 = {u:.4g} m/s has a "
                 f"condition number {cond:.3g} (equilibrated) above {COND_MAX:g}"
             )
             continue
-        try:
-            lp = np.linalg.eigvals(np.linalg.solve(Ep[i], Ap[i]))
-            ld = np.linalg.eigvals(np.linalg.solve(Ed[i], Ad[i]))
-        except np.linalg.LinAlgError:
+        lp, ld = lams[good.index(i)], lams[len(good) + good.index(i)]
+        if lp is None or ld is None:
             continue
         if not (np.all(np.isfinite(lp)) and np.all(np.isfinite(ld))):
             out.append(f"ill-conditioned pencil: non-finite eigenvalues at U0 = {u:.4g} m/s")
             continue
-        r, c = linear_sum_assignment(np.abs(lp[:, None] - ld[None, :]))
-        err = float(np.max(np.abs(lp[r] - ld[c])))
+        # Pairs the two sets, which agree to rounding unless the pencil is the problem;
+        # cheapest first is then exact, and when they do not agree the error is large
+        # under any pairing (aeroservo._assign).
+        c = greedy_assignment(np.abs(lp[:, None] - ld[None, :]))
+        err = float(np.max(np.abs(lp - ld[c])))
         osc = ld[np.abs(ld.imag) > 1e-9 * np.abs(ld)]
         if osc.size == 0:
             continue
@@ -171,6 +213,23 @@ def _pencil_reasons(model, U_min, U_max):
                 "the sign of the damping, and so stability, is not resolved"
             )
     return out
+
+
+def _eigenvalues(E, A):
+    """Eigenvalues of ``E⁻¹A`` for each matrix of the stacks, ``None`` where the solve or
+    the eigenvalue routine fails (then found one matrix at a time)."""
+    if not len(E):
+        return []
+    try:
+        return list(np.linalg.eigvals(np.linalg.solve(E, A)))
+    except np.linalg.LinAlgError:
+        out = []
+        for Ei, Ai in zip(E, A):
+            try:
+                out.append(np.linalg.eigvals(np.linalg.solve(Ei, Ai)))
+            except np.linalg.LinAlgError:
+                out.append(None)
+        return out
 
 
 def degeneracies(model, U_range=None) -> list:
@@ -190,7 +249,10 @@ def degeneracies(model, U_range=None) -> list:
     list of str
         One sentence per reason (module notes); empty when none applies.
     """
-    if not all(hasattr(model, a) for a in ("section", "flap", "pencil", "descriptor")):
+    # (a Model passes without computing its cached pencil: _pencil_reasons fits it)
+    if not isinstance(model, Model) and not all(
+        hasattr(model, a) for a in ("section", "flap", "pencil", "descriptor")
+    ):
         raise TypeError(f"model must be a Model, got {type(model).__name__}")
     s = model.section
     out = []
@@ -215,8 +277,6 @@ def degeneracies(model, U_range=None) -> list:
 def _speed_reasons(model, U_min, U_max):
     """:func:`_k_reasons` and :func:`_pencil_reasons`; once per range for a Model (it is
     immutable, like its cached pencil, and every sweep of it checks them again)."""
-    from .descriptor import Model
-
     if not isinstance(model, Model):
         return _k_reasons(model, U_min, U_max) + _pencil_reasons(model, U_min, U_max)
     cache = model.__dict__.setdefault("_speed_reasons", {})
