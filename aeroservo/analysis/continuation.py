@@ -55,6 +55,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._assign import greedy_assignment
 from .._io import ResultMixin
 from ..errors import UnresolvedCrossingWarning
 
@@ -841,25 +842,9 @@ def _match(Wa, Wb, la, lb):
     n = la.shape[1]
     ok = (np.sort(perm, axis=1) == np.arange(n)).all(axis=1)
     for i in np.nonzero(~ok)[0]:
-        perm[i] = _greedy(cost[i])
+        perm[i] = greedy_assignment(cost[i])
     rows = np.arange(perm.shape[0])[:, None]
     return perm, mac[rows, np.arange(n)[None, :], perm], ok
-
-
-def _greedy(cost):
-    """A one-to-one assignment taking the cheapest free pairs first (small ``n``)."""
-    n = cost.shape[0]
-    out = [-1] * n
-    used = [False] * n
-    left = n
-    for flat in np.argsort(cost, axis=None).tolist():
-        i, j = divmod(flat, n)
-        if out[i] < 0 and not used[j]:
-            out[i], used[j] = j, True
-            left -= 1
-            if not left:  # every row assigned: the rest of the order changes nothing
-                break
-    return np.array(out)
 
 
 def _judge(problem, pa, pb, la, lb, Wa, Wb, dla, dlb):
