@@ -220,3 +220,21 @@ def test_sweep_over_a_file_key_in_its_units(tmp_path, capsys):
     assert onset == pytest.approx(
         stability(case.model, case.U_range, case.n).flutter_speed, abs=2e-4
     )
+
+
+def test_warnings_are_one_line_each():
+    """A warning on the command line is one 'aeroservo: warning: ...' line, no source."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    proc = subprocess.run(
+        [sys.executable, "-m", "aeroservo", "stability", REF, "--U-max", "1000000"],
+        cwd=root,
+        env=dict(os.environ, PYTHONPATH=root),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0
+    lines = proc.stderr.splitlines()
+    assert lines, "the extrapolated reduced frequency at 1e6 m/s is warned about"
+    assert all(ln.startswith("aeroservo: warning: ") for ln in lines), lines
+    assert any("reduced frequency out of range" in ln for ln in lines)

@@ -14,6 +14,7 @@ import argparse
 import importlib
 import signal
 import sys
+import warnings
 
 from .._version import __version__
 
@@ -79,11 +80,18 @@ def main(argv=None) -> int:
         previous = signal.signal(signal.SIGINT, on_sigint)
     except ValueError:  # not the main thread: leave the handler alone
         previous = None
+    formatwarning, warnings.formatwarning = warnings.formatwarning, _one_line_warning
     try:
         return _main(argv, interrupted)
     finally:
+        warnings.formatwarning = formatwarning
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
+
+
+def _one_line_warning(message, category, filename, lineno, line=None):
+    """A warning on the command line: one line, no source location."""
+    return f"aeroservo: warning: {' '.join(str(message).split())}\n"
 
 
 def _interrupted():
