@@ -21,7 +21,8 @@ Run: ``python benchmarks/bench_dask.py`` (needs ``dask[distributed]``).
 from __future__ import annotations
 
 import os
-import time
+
+from _timing import best_of as _best_of
 
 from aeroservo.analysis import sweeps
 from aeroservo.paper.studies import CONTROLLERS, controllers
@@ -34,13 +35,7 @@ def run(**kw):
 
 
 def best_of(func, repeat=REPEAT):
-    func()  # warm-up: workers started, package loaded, caches filled
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - t)
-    return min(times), out
+    return _best_of(func, repeat, warmup=True)
 
 
 def same(a, b):

@@ -21,6 +21,7 @@ import sys
 import time
 
 import numpy as np
+from _timing import best_of
 
 from aeroservo.analysis import continuation as C
 from aeroservo.analysis.stability import speed_problem, stability
@@ -28,15 +29,6 @@ from aeroservo.model.blocks import closed_loop
 from aeroservo.paper.reference import CONFIGURATIONS, reference_model
 
 U_RANGE = (1.0, 300.0)
-
-
-def best_of(func, repeat=5):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def floor(model, U):

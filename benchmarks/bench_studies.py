@@ -24,6 +24,7 @@ import sys
 import time
 
 import numpy as np
+from _timing import best_of
 
 from aeroservo.analysis import sweeps
 from aeroservo.model.blocks import closed_loop
@@ -38,15 +39,6 @@ COLD = (
     f"r = controllers(configurations=CONTROLLERS, n={N_GRID:d}, xtol={XTOL:g}, quiet=True, "
     "n_jobs=2); print(time.perf_counter() - t, r.timing['models'])"
 )
-
-
-def best_of(func, repeat=5):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def cold_run():

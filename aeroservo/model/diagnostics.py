@@ -146,22 +146,6 @@ def _k_reasons(model, U_min, U_max):
     return out
 
 
-def _eigenvalues(E, A):
-    """Eigenvalues of ``E⁻¹A`` for each matrix of the stacks (one LAPACK call each for the
-    stack, the same routines and so the same values as matrix by matrix), or ``None``
-    for a matrix whose solve or eigenvalues fail."""
-    try:
-        return list(np.linalg.eigvals(np.linalg.solve(E, A)))
-    except np.linalg.LinAlgError:  # find which (rare): one at a time
-        out = []
-        for Ei, Ai in zip(E, A):
-            try:
-                out.append(np.linalg.eigvals(np.linalg.solve(Ei, Ai)))
-            except np.linalg.LinAlgError:
-                out.append(None)
-        return out
-
-
 def _pencil_reasons(model, U_min, U_max):
     out = []
     U = np.array(sorted({U_min, U_max}))
