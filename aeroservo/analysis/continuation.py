@@ -5,24 +5,31 @@ One engine for every stability question of the package: the flow speed ``U0`` of
 locus in :mod:`aeroservo.analysis.loci` are two :class:`Problem` instances of it.
 
 A problem gives the pencil ``(E(p), A(p))`` at a batch of parameter values (and, if it
-can, ``dE/dp, dA/dp``), state weights and groups.  :func:`continuation`
+can, ``dE/dp, dA/dp`` and a fast ``E⁻¹A``), state weights and groups.  :func:`continuation`
 
 1. evaluates the eigenpairs of ``E⁻¹A`` on the starting grid in batched LAPACK calls
-   (chunks of :data:`CHUNK` values, so memory stays bounded for any grid size);
+   (chunks of :data:`CHUNK` values, so memory stays bounded for any grid size), with the
+   slopes ``dλ/dp`` of all of them from one real inverse of the eigenvector basis
+   (docs/theory.md T.119);
 2. follows every eigenvalue from value to value by the modal assurance criterion on the
-   weighted eigenvectors (one batched ``matmul``; the Hungarian algorithm only where the
+   weighted eigenvectors (one batched ``matmul``; a cheapest-first pairing only where the
    row-wise best match is not a permutation);
 3. checks that every grid cell is *continuable* (below) and subdivides the cells that are
    not, evaluating only the new values, until they are or their width reaches the
    tolerance; a bound hit (:data:`MAX_ROUNDS`, :data:`MAX_NEW_POINTS`) is an
    :class:`~aeroservo.errors.UnresolvedCrossingWarning`, never a hang;
-4. locates every change of sign of ``Re λ`` of a branch by a Newton iteration with the
-   closed-form ``dλ/dp = u^H E⁻¹ (A' - λ E') v`` (left and right eigenvectors),
-   safeguarded by the bracket (Illinois regula falsi when Newton leaves it), all
-   crossings together in one batched evaluation per iteration;
+4. locates every change of sign of ``Re λ`` of a branch by Newton's method with the
+   closed-form ``dλ/dp = u^H E⁻¹ (A' - λ E') v`` (left and right eigenvectors), from the
+   root of the bracket's Hermite cubic, safeguarded by the bracket (Illinois regula falsi
+   when Newton leaves it), a step accepted when its predicted error is within the
+   tolerance (T.120), all crossings together in one batched evaluation per iteration;
 5. classifies them: *flutter* (``Im λ > 0``), *divergence* (a real eigenvalue through
    zero), *singular* (a real eigenvalue through infinity where ``det E`` changes sign;
    located on ``det E`` itself), and returns the stable intervals.
+
+Each continuation is a generator of requests (eigenpairs at some values, tests of some
+cells) served by a driver; :func:`continuation_many` drives many problems in lockstep, so
+that the requests of one round of all of them share their LAPACK calls.
 
 Continuable cells
 -----------------
