@@ -16,7 +16,7 @@ import pytest
 
 PKG = pathlib.Path(__file__).resolve().parents[1] / "aeroservo"
 LAYERS = {"base": 0, "model": 1, "analysis": 2, "paper": 3, "plotting": 4, "cli": 5}
-BASE = {"_version", "_checks", "errors", "_compat", "_io", "_assign"}
+BASE = {"_version", "_checks", "errors", "_compat", "_io", "_assign", "_linalg"}
 
 
 def _module_name(path):

@@ -64,6 +64,7 @@ import numpy as np
 
 from .._assign import greedy_assignment
 from .._io import ResultMixin
+from .._linalg import solve_pencil
 from ..errors import UnresolvedCrossingWarning
 
 __all__ = [
@@ -589,12 +590,10 @@ def _operator(problem, q, derivatives):
     if problem.operator is not None:
         return problem.operator(q, derivatives)
     E, A = problem.matrices(q)[:2]
-    n = A.shape[-1]
     if not derivatives:
-        return np.linalg.solve(E, A), None
-    X = np.linalg.solve(E, np.concatenate([A, *problem.derivative(q)[1::-1]], -1))
-    M = X[..., :n]
-    return M, X[..., n : 2 * n] - X[..., 2 * n :] @ M
+        return solve_pencil(E, A)
+    dE, dA = problem.derivative(q)[:2]
+    return solve_pencil(E, A, dE, dA)
 
 
 def _operator_safely(problem, q, derivatives):

@@ -25,6 +25,7 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import as_speeds, check_nonnegative, check_scalar
+from .._linalg import solve_pencil
 from .aerodynamics import (
     RISO_B1_18,
     IndicialSet,
@@ -194,7 +195,7 @@ class LaurentPencil:
         if Z is None:
             return Y, dY
         # E(U) = E0 + S N(U) with S the r rows where E varies: Woodbury,
-        # E⁻¹ = (I - Z C⁻¹ N) E0⁻¹, Z = E0⁻¹ S, C = I + N Z (docs/theory.md §5)
+        # E⁻¹ = (I - Z C⁻¹ N) E0⁻¹, Z = E0⁻¹ S, C = I + N Z (docs/theory.md T.118)
         r = Z.shape[1]
         N = (np.power.outer(U, pn) @ NR).reshape(k, r, n)
         NZ = N @ Z
@@ -227,14 +228,11 @@ class LaurentPencil:
 
     def _direct(self, U, derivative):
         """:meth:`operator` by one factorization of ``E`` per speed."""
-        n = self.shapes[1][0]
         E, A = self(U)[:2]
         if not derivative:
-            return np.linalg.solve(E, A), None
+            return solve_pencil(E, A)
         dE, dA = self.derivative(U)[:2]
-        X = np.linalg.solve(E, np.concatenate([A, dA, dE], axis=-1))
-        M = X[..., :n]
-        return M, X[..., n : 2 * n] - X[..., 2 * n :] @ M
+        return solve_pencil(E, A, dE, dA)
 
     @cached_property
     def _resolvent(self):
