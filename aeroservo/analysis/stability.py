@@ -151,6 +151,18 @@ def _check_resolvable(model, U_min):
         )
 
 
+def _speed_grid(U_range, n, speeds):
+    """The starting speeds and their checked range ``(U_min, U_max)``: ``speeds`` itself,
+    or ``n`` speeds evenly over ``U_range``."""
+    if speeds is None:
+        rng = check_speed_range(*U_range)
+        return np.linspace(*rng, check_grid_size(n)), rng
+    U = np.asarray(speeds, dtype=float)
+    if U.ndim != 1 or U.size < 3 or np.any(np.diff(U) <= 0):
+        raise ValueError("speeds must be a 1-D increasing array of at least 3 speeds")
+    return U, check_speed_range(U[0], U[-1])
+
+
 def default_speed_range(model):
     """``(0.02, 10) × b ω_α``: from far below to far above the classic flutter speeds
     (``U/(bω_α)`` of order 1-3), e.g. 0.63-314 m/s for the reference section.
@@ -235,20 +247,11 @@ def stability_many(
     """
     models = list(models)
     grids, ranges = [], []
-    if speeds is not None:
-        U = np.asarray(speeds, dtype=float)
-        if U.ndim != 1 or U.size < 3 or np.any(np.diff(U) <= 0):
-            raise ValueError("speeds must be a 1-D increasing array of at least 3 speeds")
-        rng = check_speed_range(U[0], U[-1])
-    elif U_range is not None:
-        rng = check_speed_range(*U_range)
-        U = np.linspace(*rng, check_grid_size(n))
-    else:
-        check_grid_size(n)
+    # one grid for all (checked before any work), else each model's default range
+    shared = None if speeds is None and U_range is None else _speed_grid(U_range, n, speeds)
+    n = check_grid_size(n) if shared is None else n
     for model in models:
-        if speeds is None and U_range is None:
-            rng = check_speed_range(*default_speed_range(model))
-            U = np.linspace(*rng, n)
+        U, rng = shared or _speed_grid(default_speed_range(model), n, None)
         if isinstance(model, Model):  # say where the theory has no meaning (§5)
             warn_degeneracies(model, rng, stacklevel=stacklevel)
         _check_resolvable(model, rng[0])

@@ -35,20 +35,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import check_positive, check_real, check_speed_range
+from .._checks import check_positive, check_real
 from .._io import ResultMixin
 from .continuation import (
     DEFAULT_N,
     XTOL_REL,
     Crossing,
     StableInterval,
-    check_grid_size,
     check_xtol_rel,
     first_crossing,
     lower_limit,
     upper_limit,
 )
-from .stability import stability_many
+from .stability import _speed_grid, stability_many
 
 __all__ = ["sweep", "analyse", "set_parameter", "SweepPoint", "SweepResult", "Progress"]
 
@@ -201,23 +200,12 @@ def analyse(models, U_range=(1.0, 300.0), n=DEFAULT_N, *, speeds=None, xtol_rel=
         One triple per model, in order, with the types of
         :mod:`aeroservo.analysis.continuation`.
     """
-    U = _speed_grid(U_range, n, speeds)
+    U = _speed_grid(U_range, n, speeds)[0]
     tol = _tolerance(xtol_rel, xtol, U[-1])
     out = []
     for r in stability_many(models, speeds=U, xtol_rel=tol, stacklevel=3):
         out.append((tuple(r.stable_intervals), tuple(r.crossings), tuple(r.unstable_at_start)))
     return out
-
-
-def _speed_grid(U_range, n, speeds):
-    if speeds is None:
-        U_min, U_max = check_speed_range(*U_range)
-        return np.linspace(U_min, U_max, check_grid_size(n))
-    U = np.asarray(speeds, dtype=float)
-    if U.ndim != 1 or U.size < 3 or np.any(np.diff(U) <= 0):
-        raise ValueError("speeds must be a 1-D increasing array of at least 3 speeds")
-    check_speed_range(U[0], U[-1])
-    return U
 
 
 def _work(models, U, xtol_rel):
@@ -812,7 +800,7 @@ def sweep(
         n_jobs = os.cpu_count() or 1
     if int(n_jobs) != n_jobs or n_jobs < 1:
         raise ValueError(f"n_jobs={n_jobs!r} must be a positive integer (worker processes)")
-    U = _speed_grid(U_range, n, speeds)
+    U = _speed_grid(U_range, n, speeds)[0]
     tol = _tolerance(xtol_rel, xtol, U[-1])
     models, keys = [], []
     for c in cfgs:
