@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 
-__all__ = ["to_jsonable", "ResultMixin", "atomic_write", "atomic_path"]
+__all__ = ["to_jsonable", "ResultMixin", "atomic_write", "atomic_path", "temporary_beside"]
 
 
 def to_jsonable(obj):
@@ -87,6 +87,37 @@ class ResultMixin:
         return pd.DataFrame(self._table_rows())
 
 
+def temporary_beside(path) -> str:
+    """An empty temporary file in the folder of ``path``, to be renamed onto it.
+
+    Its permissions are those ``open(path, "w")`` would give (``0o666`` less the umask),
+    not ``tempfile``'s private ``0o600``, so the renamed result is readable as any file
+    the user writes.
+    """
+    path = os.fspath(path)
+    import tempfile  # (json and tempfile are imported where used: results load faster)
+
+    fd, tmp = tempfile.mkstemp(
+        prefix=".aeroservo-",
+        suffix=os.path.splitext(path)[1],
+        dir=os.path.dirname(os.path.abspath(path)),
+    )
+    try:
+        os.fchmod(fd, 0o666 & ~_umask())
+    except BaseException:
+        os.close(fd)
+        os.remove(tmp)
+        raise
+    os.close(fd)
+    return tmp
+
+
+def _umask() -> int:
+    mask = os.umask(0)  # the only way to read it: set and restore at once
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """A temporary path beside ``path``, renamed onto ``path`` when the block succeeds.
@@ -95,12 +126,7 @@ def atomic_path(path):
     is removed and ``path`` is left as it was.
     """
     path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    suffix = os.path.splitext(path)[1]
-    import tempfile  # (json and tempfile are imported where used: results load faster)
-
-    fd, tmp = tempfile.mkstemp(prefix=".aeroservo-", suffix=suffix, dir=folder)
-    os.close(fd)
+    tmp = temporary_beside(path)
     try:
         yield tmp
         os.replace(tmp, path)

@@ -238,3 +238,20 @@ def test_warnings_are_one_line_each():
     assert lines, "the extrapolated reduced frequency at 1e6 m/s is warned about"
     assert all(ln.startswith("aeroservo: warning: ") for ln in lines), lines
     assert any("reduced frequency out of range" in ln for ln in lines)
+
+
+def test_outputs_have_the_permissions_of_an_ordinary_file(tmp_path, capsys):
+    """Written through a temporary file and a rename, every output still gets the mode
+    that ``open(path, "w")`` gives under the same umask (not tempfile's private 0600)."""
+    from aeroservo._io import atomic_write
+
+    reference = tmp_path / "reference.txt"
+    with open(reference, "w") as fh:
+        fh.write("x")
+    mode = os.stat(reference).st_mode & 0o777
+    out = tmp_path / "r.json"
+    assert main(["stability", REF, "-n", "20", "--json", str(out)]) == 0
+    capsys.readouterr()
+    atomic_write(tmp_path / "t.txt", "text")
+    for path in (out, tmp_path / "t.txt"):
+        assert os.stat(path).st_mode & 0o777 == mode, oct(os.stat(path).st_mode)

@@ -146,16 +146,12 @@ class Outputs:
         """Write everything; return the paths written."""
         if not self._items:
             return []
-        import tempfile
+        from .._io import temporary_beside
 
         temps = []
         try:
             for path, writer in self._items:
-                folder = os.path.dirname(os.path.abspath(path))
-                fd, tmp = tempfile.mkstemp(
-                    prefix=".aeroservo-", suffix=os.path.splitext(path)[1], dir=folder
-                )
-                os.close(fd)
+                tmp = temporary_beside(path)
                 temps.append(tmp)
                 writer(tmp)
             for (path, _), tmp in zip(self._items, temps):
