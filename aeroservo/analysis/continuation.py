@@ -910,13 +910,102 @@ def _judge(problem, pa, pb, la, lb, Wa, Wb, dla, dlb):
 
 
 def _split(a, b, m):
-    """``m - 1`` values dividing ``[a, b]`` into ``m`` cells (geometric for a wide ratio)."""
-    t = np.arange(1, m) / m
-    if a > 0 and b > 2 * a:
-        return a * (b / a) ** t
-    if b < 0 and a < 2 * b:
-        return -((-a) * (b / a) ** t)
-    return a + (b - a) * t
+    """``m - 1`` values dividing each ``[a, b]`` into ``m`` cells (geometric for a wide
+    ratio), for arrays of cells: the values of all of them in order."""
+    cell = np.repeat(np.arange(m.size), m - 1)
+    first = np.cumsum(m - 1) - (m - 1)
+    t = (np.arange(cell.size) - first[cell] + 1) / m[cell]
+    a, b = a[cell], b[cell]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = b / a
+        out = np.where((a > 0) & (b > 2 * a), a * r**t, a + (b - a) * t)
+        return np.where((b < 0) & (a < 2 * b), -((-a) * r**t), out)
+
+
+class _Store:
+    """Values evaluated with their vectors kept: the ends of the grid cells in doubt or
+    with a sign change (ids ``0 .. n_kept - 1``), then every value the subdivision adds.
+    The arrays grow by doubling; ``p``, ``lam``, ``lab``, ``W``, ``dl`` are views."""
+
+    def __init__(self, grid, lam_g, lab_g, kept, W0, dl0):
+        if kept:
+            gi = np.concatenate([g for g, _, _ in kept])
+            gi, first = np.unique(gi, return_index=True)  # chunks share an end
+            W = np.concatenate([w for _, w, _ in kept])[first]
+            dl = None if dl0 is None else np.concatenate([d for *_, d in kept])[first]
+        else:
+            gi, W, dl = np.zeros(0, dtype=np.intp), W0[:0], None if dl0 is None else dl0[:0]
+        self.grid_index, self.n_kept, self.k = gi, gi.size, grid.size
+        self._a = [grid[gi], lam_g[gi], lab_g[gi], W, dl]
+        self.size = gi.size
+
+    p = property(lambda self: self._a[0][: self.size])
+    lam = property(lambda self: self._a[1][: self.size])
+    lab = property(lambda self: self._a[2][: self.size])
+    W = property(lambda self: self._a[3][: self.size])
+    dl = property(lambda self: None if self._a[4] is None else self._a[4][: self.size])
+
+    def id_of(self, c):
+        """Store ids of kept grid indices ``c``."""
+        return np.searchsorted(self.grid_index, c)
+
+    def add(self, p, lam, lab, W, dl):
+        """Append values; their ids."""
+        n, new = self.size, p.size
+        for j, x in enumerate((p, lam, lab, W, dl)):
+            arr = self._a[j]
+            if arr is None:
+                continue
+            if n + new > arr.shape[0]:
+                grown = np.empty((max(2 * arr.shape[0], n + new),) + arr.shape[1:], arr.dtype)
+                grown[:n] = arr[:n]
+                self._a[j] = arr = grown
+            arr[n : n + new] = x
+        self.size = n + new
+        return np.arange(n, n + new)
+
+    def point_of(self, ids):
+        """Index of each id in the grid followed by the added values."""
+        gi = self.grid_index[np.minimum(ids, self.n_kept - 1)]
+        return np.where(ids < self.n_kept, gi, self.k + ids - self.n_kept)
+
+
+class _Leaves:
+    """The cells of the subdivision: store ids of their ends, depth, and their test
+    (:func:`_judge`: permutation, sign changes, severity)."""
+
+    def __init__(self, ia, ib, perm, flip, sev):
+        self.ia, self.ib, self.perm, self.flip, self.sev = ia, ib, perm, flip, sev
+        self.depth = np.zeros(ia.size, dtype=int)
+
+    def split(self, todo, m, ids):
+        """Replace the leaves ``todo`` by ``m`` sub-cells each, whose inner ends are the
+        new ``ids`` in order; the ends of the new leaves (they come last)."""
+        first = np.cumsum(m) - m
+        inner = np.ones(int(m.sum()), dtype=bool)
+        inner[first] = False  # a sub-cell's start is a new value except the first one's
+        ia = np.empty(inner.size, dtype=np.intp)
+        ia[first], ia[inner] = self.ia[todo], ids
+        ib = np.empty_like(ia)
+        last = first + m - 1
+        inner[:] = True
+        inner[last] = False
+        ib[last], ib[inner] = self.ib[todo], ids
+        keep = np.ones(self.ia.size, dtype=bool)
+        keep[todo] = False
+        self.n_new = ia.size
+        self.ia, self.ib = np.concatenate([self.ia[keep], ia]), np.concatenate([self.ib[keep], ib])
+        self.depth = np.concatenate([self.depth[keep], np.repeat(self.depth[todo] + 1, m)])
+        pad = (ia.size,)
+        self.perm = np.concatenate([self.perm[keep], np.empty(pad + self.perm.shape[1:], np.intp)])
+        self.flip = np.concatenate([self.flip[keep], np.empty(pad + self.flip.shape[1:], bool)])
+        self.sev = np.concatenate([self.sev[keep], np.empty(pad)])
+        return ia, ib
+
+    def set_new(self, perm, flip, sev):
+        """The test of the leaves :meth:`split` added."""
+        sl = slice(self.ia.size - self.n_new, None)
+        self.perm[sl], self.flip[sl], self.sev[sl] = perm, flip, sev
 
 
 # ============================================================================ engine
@@ -1002,25 +1091,22 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
     k = grid.size
 
     # ---------------------------------------------------------------- 1. grid scan
-    lam_parts, lab_parts, perm_parts = [], [], []
-    doubt_parts, flip_parts = [], []
-    keepW = {}  # grid index -> (W, V) for the ends of cells in doubt or with a flip
+    # Only the ends of cells in doubt or with a sign change keep their vectors (memory
+    # stays bounded for any grid): they become the first points of the store `S`.
+    lam_parts, lab_parts, perm_parts, sev_parts, flip_parts = [], [], [], [], []
+    kept = []  # (grid indices, W, dλ) of those ends, per chunk
     prev = None
     for s in range(0, k, CHUNK):
         q = grid[s : s + CHUNK]
         lam, V, W, lab, dl = yield _Eval(pts, q)
-        if dl is None:
-            dl = np.zeros((0,) + lam.shape[1:])
         if prev is not None:
             lam_c = np.concatenate([prev[0], lam])
             W_c = np.concatenate([prev[1], W])
-            V_c = np.concatenate([prev[2], V])
-            dl_c = np.concatenate([prev[3], dl])
+            dl_c = None if dl is None else np.concatenate([prev[2], dl])
             off = s - 1
         else:
-            lam_c, W_c, V_c, dl_c, off = lam, W, V, dl, s
+            lam_c, W_c, dl_c, off = lam, W, dl, s
         p_c = grid[off : s + q.size]
-        has = dl_c.shape[0] > 0
         perm, doubt, flip, sev = yield _Judge(
             problem,
             p_c[:-1],
@@ -1029,117 +1115,67 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
             lam_c[1:],
             W_c[:-1],
             W_c[1:],
-            dl_c[:-1] if has else None,
-            dl_c[1:] if has else None,
+            None if dl_c is None else dl_c[:-1],
+            None if dl_c is None else dl_c[1:],
         )
-        for i in np.nonzero(doubt | flip.any(axis=1))[0]:
-            keepW[off + i] = (W_c[i], V_c[i], dl_c[i] if has else None)
-            keepW[off + i + 1] = (W_c[i + 1], V_c[i + 1], dl_c[i + 1] if has else None)
+        c = np.nonzero(doubt | flip.any(axis=1))[0]
+        if c.size:
+            e = np.union1d(c, c + 1)
+            kept.append((off + e, W_c[e], None if dl_c is None else dl_c[e]))
         lam_parts.append(lam)
         lab_parts.append(lab)
         perm_parts.append(perm)
-        doubt_parts.append(sev)
+        sev_parts.append(sev)
         flip_parts.append(flip)
-        prev = (lam[-1:], W[-1:], V[-1:], dl[-1:])
-    lam_g = np.concatenate(lam_parts)
-    lab_g = np.concatenate(lab_parts)
-    perm_g = np.concatenate(perm_parts)
-    sev_g = np.concatenate(doubt_parts)
-    doubt_g = sev_g > 1
-    flip_g = np.concatenate(flip_parts)
+        prev = (lam[-1:], W[-1:], None if dl is None else dl[-1:])
+    cat = np.concatenate
+    lam_g, lab_g = cat(lam_parts), cat(lab_parts)
+    perm_g, sev_g, flip_g = cat(perm_parts), cat(sev_parts), cat(flip_parts)
+    S = _Store(grid, lam_g, lab_g, kept, W, dl)
 
     # ---------------------------------------------------------------- 2. subdivision
-    # Each cell in doubt becomes a chain of points; chains are refined together.
-    chains = {}
-    for c in np.nonzero(doubt_g)[0]:
-        a, b = c, c + 1
-        chains[c] = dict(
-            p=[grid[a], grid[b]],
-            lam=[lam_g[a], lam_g[b]],
-            lab=[lab_g[a], lab_g[b]],
-            W=[keepW[a][0], keepW[b][0]],
-            V=[keepW[a][1], keepW[b][1]],
-            dl=[keepW[a][2], keepW[b][2]],
-            perm=[perm_g[c]],
-            doubt=[float(sev_g[c])],
-            depth=[0],
-            flip=[flip_g[c]],
-        )
-    new_points, rounds, unresolved = 0, 0, []
+    # The cells in doubt are leaves (store ids of their ends, depth, test); every round
+    # splits the leaves still in doubt, evaluates only the new values and tests only the
+    # new leaves.
+    c = np.nonzero(sev_g > 1)[0]
+    leaf = _Leaves(S.id_of(c), S.id_of(c + 1), perm_g[c], flip_g[c], sev_g[c])
+    new_points, rounds, unresolved = 0, 0, None
     while True:
-        todo = []  # (chain, cell index, number of sub-cells)
-        for c, ch in chains.items():
-            for j, d in enumerate(ch["doubt"]):
-                a, b = ch["p"][j], ch["p"][j + 1]
-                if d > 1 and (b - a) > xtol_rel * max(abs(a), abs(b)):
-                    # a cell still in doubt after splits (a branch point, where the test
-                    # is scale-free) is split finer each time: 2, 2, 4, 8 ... sub-cells
-                    m = max(math.ceil(d), 2, 2 ** ch["depth"][j] // 2)
-                    todo.append((c, j, int(min(m, MAX_SPLIT))))
-        if not todo:
+        a, b = S.p[leaf.ia], S.p[leaf.ib]
+        todo = np.nonzero((leaf.sev > 1) & (b - a > xtol_rel * np.maximum(abs(a), abs(b))))[0]
+        if not todo.size:
             break
-        total = sum(m - 1 for _, _, m in todo)
-        if rounds >= MAX_ROUNDS or new_points + total > MAX_NEW_POINTS:
-            unresolved = [(chains[c]["p"][j], chains[c]["p"][j + 1]) for c, j, _ in todo]
+        # a cell still in doubt after splits (a branch point, where the test is
+        # scale-free) is split finer each time: 2, 2, 4, 8 ... sub-cells
+        m = np.maximum(np.ceil(leaf.sev[todo]), 2)
+        m = np.minimum(np.maximum(m, 2.0 ** leaf.depth[todo] // 2), MAX_SPLIT).astype(int)
+        if rounds >= MAX_ROUNDS or new_points + int((m - 1).sum()) > MAX_NEW_POINTS:
+            unresolved = a[todo].min(), b[todo].max(), todo.size
             break
         rounds += 1
-        inner = [_split(chains[c]["p"][j], chains[c]["p"][j + 1], m) for c, j, m in todo]
-        mids = np.concatenate(inner)
+        mids = _split(a[todo], b[todo], m)
         lam, V, W, lab, dl = yield _Eval(pts, mids)
         new_points += mids.size
-        starts = np.cumsum([0] + [len(x) for x in inner])
-        # insert from the right so earlier indices of the same chain stay valid
-        order = sorted(range(len(todo)), key=lambda i: (todo[i][0], -todo[i][1]))
-        la_l, lb_l, Wa_l, Wb_l, Va_l, Vb_l, pa_l, pb_l, where = ([] for _ in range(9))
-        for i in order:
-            c, j, m = todo[i]
-            ch = chains[c]
-            sl = slice(starts[i], starts[i + 1])
-            for key, val in (
-                ("p", list(mids[sl])),
-                ("lam", list(lam[sl])),
-                ("lab", list(lab[sl])),
-                ("W", list(W[sl])),
-                ("V", list(V[sl])),
-                ("dl", list(dl[sl]) if dl is not None else [None] * (m - 1)),
-            ):
-                ch[key][j + 1 : j + 1] = val
-            for key in ("perm", "doubt", "flip"):
-                ch[key][j : j + 1] = [None] * m
-            ch["depth"][j : j + 1] = [ch["depth"][j] + 1] * m
-        # recompute the status of every cell next to a new point
-        cells = [(c, j) for c, ch in chains.items() for j, d in enumerate(ch["doubt"]) if d is None]
-        for c, j in cells:
-            ch = chains[c]
-            la_l.append(ch["lam"][j])
-            lb_l.append(ch["lam"][j + 1])
-            Wa_l.append(ch["W"][j])
-            Wb_l.append(ch["W"][j + 1])
-            Va_l.append(ch["dl"][j])
-            Vb_l.append(ch["dl"][j + 1])
-            pa_l.append(ch["p"][j])
-            pb_l.append(ch["p"][j + 1])
-            where.append((c, j))
-        arr = np.array
+        ids = S.add(mids, lam, lab, W, dl)
+        # sub-cell j of leaf i runs from chain[j] to chain[j + 1], chain = [a, mids, b]
+        ia, ib = leaf.split(todo, m, ids)
         perm, doubt, flip, sev = yield _Judge(
             problem,
-            arr(pa_l),
-            arr(pb_l),
-            arr(la_l),
-            arr(lb_l),
-            arr(Wa_l),
-            arr(Wb_l),
-            None if problem.derivative is None else arr(Va_l),
-            None if problem.derivative is None else arr(Vb_l),
+            S.p[ia],
+            S.p[ib],
+            S.lam[ia],
+            S.lam[ib],
+            S.W[ia],
+            S.W[ib],
+            None if S.dl is None else S.dl[ia],
+            None if S.dl is None else S.dl[ib],
         )
-        for i, (c, j) in enumerate(where):
-            ch = chains[c]
-            ch["perm"][j], ch["doubt"][j], ch["flip"][j] = perm[i], float(sev[i]), flip[i]
+        leaf.set_new(perm, flip, sev)
     if unresolved:
-        a, b = min(x for x, _ in unresolved), max(y for _, y in unresolved)
+        lo, hi, cnt = unresolved
         warnings.warn(
-            f"{problem.label}: the eigenvalues in {len(unresolved)} cells between "
-            f"{problem.parameter} = {a:.6g} and {b:.6g} could not be followed within the "
+            f"{problem.label}: the eigenvalues in {cnt} cells between "
+            f"{problem.parameter} = {lo:.6g} and {hi:.6g} could not be followed within the "
             f"bounds of the subdivision ({MAX_ROUNDS} rounds, {MAX_NEW_POINTS} values); "
             "the stability there is uncertain",
             UnresolvedCrossingWarning,
@@ -1147,46 +1183,35 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
         )
 
     # ---------------------------------------------------------------- 3. assemble
-    # cand: crossing candidates (cell index in the assembled chain, eigen index at a,
-    # weighted vectors at both ends, signs of det E at both ends)
-    cand = []
-    if not chains:
-        P, L, LAB, PERM = grid, lam_g, lab_g, perm_g
-        for c, r in zip(*np.nonzero(flip_g)):
-            cand.append((c, r, keepW[c][0], keepW[c + 1][0], keepW[c][2], keepW[c + 1][2]))
+    # The leaves partition the cells in doubt, so the values in order are the grid and
+    # the new values sorted together; each cell's permutation and sign changes come from
+    # the grid scan or from its leaf.
+    if new_points:
+        order = np.argsort(cat([grid, S.p[S.n_kept :]]), kind="stable")
+        pos = np.empty(order.size, dtype=np.intp)
+        pos[order] = np.arange(order.size)
+        P = cat([grid, S.p[S.n_kept :]])[order]
+        L = cat([lam_g, S.lam[S.n_kept :]])[order]
+        LAB = cat([lab_g, S.lab[S.n_kept :]])[order]
+        PERM = np.empty((P.size - 1, lam_g.shape[1]), dtype=np.intp)
+        FLIP = np.zeros(PERM.shape, dtype=bool)
+        keep_g = sev_g <= 1
+        PERM[pos[: k - 1][keep_g]] = perm_g[keep_g]
+        FLIP[pos[: k - 1][keep_g]] = flip_g[keep_g]
+        at = pos[S.point_of(leaf.ia)]
+        PERM[at], FLIP[at] = leaf.perm, leaf.flip
+        sid = np.full(P.size, -1, dtype=np.intp)  # store id of each value (or -1)
+        sid[pos[S.point_of(np.arange(S.p.size))]] = np.arange(S.p.size)
     else:
-        Ps, Ls, LABs, PERMs, at = [], [], [], [], 0
-        prev = 0
-        for c in sorted(chains):
-            ch = chains[c]
-            # the untouched grid cells before this chain
-            Ps.append(grid[prev:c])
-            Ls.append(lam_g[prev:c])
-            LABs.append(lab_g[prev:c])
-            PERMs.append(perm_g[prev:c])
-            for cc, r in zip(*np.nonzero(flip_g[prev:c])):
-                g = prev + cc
-                cand.append(
-                    (at + cc, r, keepW[g][0], keepW[g + 1][0], keepW[g][2], keepW[g + 1][2])
-                )
-            at += c - prev
-            Ps.append(np.array(ch["p"][:-1]))
-            Ls.append(np.array(ch["lam"][:-1]))
-            LABs.append(np.array(ch["lab"][:-1], dtype=np.intp).reshape(-1, lam_g.shape[1]))
-            PERMs.append(np.array(ch["perm"]))
-            for j, r in zip(*np.nonzero(np.array(ch["flip"]))):
-                cand.append((at + j, r, ch["W"][j], ch["W"][j + 1], ch["dl"][j], ch["dl"][j + 1]))
-            at += len(ch["perm"])
-            prev = c + 1
-        Ps.append(grid[prev:])
-        Ls.append(lam_g[prev:])
-        LABs.append(lab_g[prev:])
-        PERMs.append(perm_g[prev:])
-        for cc, r in zip(*np.nonzero(flip_g[prev:])):
-            g = prev + cc
-            cand.append((at + cc, r, keepW[g][0], keepW[g + 1][0], keepW[g][2], keepW[g + 1][2]))
-        P, L = np.concatenate(Ps), np.concatenate(Ls)
-        LAB, PERM = np.concatenate(LABs), np.concatenate(PERMs).astype(np.intp)
+        P, L, LAB, PERM, FLIP = grid, lam_g, lab_g, perm_g.astype(np.intp), flip_g
+        sid = np.full(k, -1, dtype=np.intp)
+        sid[S.grid_index] = np.arange(S.n_kept)
+    # crossing candidates: (cell, eigen index at its start, W and dλ at both ends)
+    cand = []
+    for cell, r in zip(*np.nonzero(FLIP)):
+        ia, ib = sid[cell], sid[cell + 1]
+        da, db = (None, None) if S.dl is None else (S.dl[ia], S.dl[ib])
+        cand.append((cell, r, S.W[ia], S.W[ib], da, db))
     nb = L.shape[1]
     # compose the cell permutations: order[i] = PERM[i-1][order[i-1]], as an inclusive
     # scan of the composition (Hillis-Steele: log2 of the number of values in steps)
