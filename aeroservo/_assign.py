@@ -31,21 +31,23 @@ __all__ = ["greedy_assignment"]
 def greedy_assignment(cost):
     """A one-to-one assignment of the rows of ``cost`` to its columns, cheapest first.
 
-    The entries are visited in increasing order (``numpy.argsort`` of the flattened
-    matrix); an entry ``(i, j)`` is kept when neither row ``i`` nor column ``j`` has a pair
-    yet.  The result is the optimal assignment whenever each row's true partner is
-    cheaper than every other entry of its row and column that is still free (module notes);
-    otherwise it is a valid, possibly suboptimal, one-to-one assignment.
+    The cheapest entry ``(i, j)`` whose row ``i`` and column ``j`` are both free is kept,
+    ``n`` times (the same pairs as walking the entries in increasing order, equal entries
+    in row-major order, and keeping those with a free row and column).  The result is the optimal assignment whenever each
+    row's true partner is cheaper than every other entry of its row and column that is
+    still free (module notes); otherwise it is a valid, possibly suboptimal, one-to-one
+    assignment.  A stack of matrices is assigned matrix by matrix in one pass.
 
     Parameters
     ----------
-    cost : array_like, shape (n, n)
-        Real costs (e.g. distances between two sets of ``n`` eigenvalues); no NaN.
+    cost : array_like, shape (n, n) or (c, n, n)
+        Real costs (e.g. distances between two sets of ``n`` eigenvalues); NaN and
+        infinite entries are taken last.
 
     Returns
     -------
-    numpy.ndarray of int, shape (n,)
-        ``out[i]`` is the column assigned to row ``i`` (a permutation of ``0..n-1``).
+    numpy.ndarray of int, shape (n,) or (c, n)
+        ``out[..., i]`` is the column assigned to row ``i`` (a permutation of ``0..n-1``).
 
     Examples
     --------
@@ -53,17 +55,18 @@ def greedy_assignment(cost):
     [0, 1]
     """
     cost = np.asarray(cost, dtype=float)
-    if cost.ndim != 2 or cost.shape[0] != cost.shape[1]:
-        raise ValueError(f"cost must be a square matrix, got shape {cost.shape}")
-    n = cost.shape[0]
-    out = [-1] * n
-    used = [False] * n
-    left = n
-    for flat in np.argsort(cost, axis=None).tolist():
-        i, j = divmod(flat, n)
-        if out[i] < 0 and not used[j]:
-            out[i], used[j] = j, True
-            left -= 1
-            if not left:  # every row assigned: the rest of the order changes nothing
-                break
-    return np.array(out, dtype=int)
+    if cost.ndim not in (2, 3) or cost.shape[-1] != cost.shape[-2]:
+        raise ValueError(f"cost must be a square matrix or a stack of them, got shape {cost.shape}")
+    single = cost.ndim == 2
+    work = np.array(cost[None] if single else cost)
+    work[~np.isfinite(work)] = np.finfo(float).max  # after every finite entry
+    c, n = work.shape[:2]
+    out = np.empty((c, n), dtype=int)
+    at = np.arange(c)
+    flat = work.reshape(c, n * n)
+    for _ in range(n):
+        i, j = np.divmod(np.argmin(flat, axis=1), n)
+        out[at, i] = j
+        work[at, i, :] = np.inf  # row i and column j are taken
+        work[at, :, j] = np.inf
+    return out[0] if single else out

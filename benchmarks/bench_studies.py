@@ -9,6 +9,8 @@ a 100-speed starting grid 1..300 m/s, every boundary refined to 1e-4 m/s.  Print
 * the LAPACK floor: one stacked ``numpy.linalg.eig`` with vectors of ``E⁻¹A`` over the
   100 grid speeds of every model (matrices precomputed), and the ratio of the serial run
   to it;
+* with the second core busy part of the time (a process that computes for 50 ms and sleeps
+  for 50 ms, and one that computes all the time): warm serial and 2 workers, best of 3;
 * the baseline: the same grid point by point through python-control's ``interconnect``
   (:func:`aeroservo.model.blocks.closed_loop` + eigenvalues), on 3 models, extrapolated
   to 455 (grid only, no refinement: a lower bound of its cost).
@@ -74,6 +76,30 @@ def baseline(n_models=3):
     return (time.perf_counter() - t) / len(picks)
 
 
+BUSY = (
+    "import time\n"
+    "while True:\n"
+    "    t = time.perf_counter()\n"
+    "    while time.perf_counter() - t < {on}: pass\n"
+    "    time.sleep({off})\n"
+)
+
+
+def loaded(duty):
+    """Warm serial and 2-worker times while another process keeps a core busy ``duty`` of
+    the time (periods of 100 ms)."""
+    on, off = 0.1 * duty, 0.1 * (1 - duty)
+    busy = subprocess.Popen([sys.executable, "-c", BUSY.format(on=on, off=off)])
+    try:
+        time.sleep(0.2)
+        serial = best_of(lambda: run(1), 3)[0]
+        par = best_of(lambda: run(2), 3)[0]
+    finally:
+        busy.kill()
+        busy.wait()
+    return serial, par
+
+
 def run(n_jobs):
     return controllers(configurations=CONTROLLERS, n=N_GRID, xtol=XTOL, n_jobs=n_jobs, quiet=True)
 
@@ -97,6 +123,12 @@ def main():
     print(
         f"  LAPACK floor (one stacked eig per model): {fl:.3f} s; serial / floor = {serial / fl:.1f}"
     )
+    for duty in (0.5, 1.0):
+        s_l, p_l = loaded(duty)
+        print(
+            f"  second core busy {duty:.0%} of the time: serial {s_l:.3f} s, 2 workers "
+            f"{p_l:.3f} s ({s_l / p_l:.2f}x)"
+        )
     per = baseline()
     print(
         f"  interconnect baseline: {per:.2f} s/model -> {per * nm:.0f} s for the grid alone; "

@@ -110,9 +110,13 @@ def test_biproper_loop_singular_gain_is_the_det_E_event(sweeps):
     assert c.kind == "singular"
     rl = loci.root_locus(reference_model("dp_029"), c.U)
     assert rl.singular_gain == pytest.approx(1.0, rel=1e-6)
+    # python-control's locus at k = 1 against the finite closed-loop poles
+    # at the singular gain the state-space reference has a pole at infinity: no error
+    assert np.isnan(rl.tf_error) and not np.isfinite(rl.reference_poles).all()
     # K_ΔP ∝ 1/U0², the feedthrough is speed-independent: k_s scales as U0²
     rl60 = loci.root_locus(reference_model("dp_029"), 60.0)
     assert rl60.singular_gain == pytest.approx((60.0 / c.U) ** 2, rel=1e-6)
+    assert rl60.tf_error < 1e-6  # python-control's polynomial roots against A_cl's poles
     assert loci.loop_transfer(reference_model("heave"), 60.0).D[0, 0] == 0.0
 
 

@@ -109,6 +109,32 @@ def test_greedy_assignment_takes_the_cheapest_pair_first():
         greedy_assignment(np.ones((2, 3)))
 
 
+def _walk(cost):
+    """Cheapest-first by walking the sorted entries (the definition, written out)."""
+    n = cost.shape[0]
+    out, used = [-1] * n, set()
+    for flat in np.argsort(cost, axis=None, kind="stable"):
+        i, j = divmod(int(flat), n)
+        if out[i] < 0 and j not in used:
+            out[i] = j
+            used.add(j)
+    return out
+
+
+def test_greedy_assignment_of_a_stack_is_the_walk_matrix_by_matrix():
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 5, 9):
+        stack = rng.random((40, n, n))
+        stack[3, 0, :] = np.inf  # a row of infinite costs is assigned last
+        stack[4, :, 0] = np.nan
+        got = greedy_assignment(stack)
+        assert got.shape == (40, n)
+        for c in range(40):
+            ref = _walk(np.where(np.isfinite(stack[c]), stack[c], np.inf))
+            assert got[c].tolist() == ref
+            assert greedy_assignment(stack[c]).tolist() == ref
+
+
 # --------------------------------------------------------------------------- fast paths
 @pytest.mark.parametrize(
     "check",

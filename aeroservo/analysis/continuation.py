@@ -843,12 +843,12 @@ def _match(Wa, Wb, la, lb):
     cost /= sa[:, :, None] + sb[:, None, :] + 1e-300
     cost *= 0.5
     cost += 1.0 - mac
-    cost += 10.0 * (ca[:, :, None] * cb[:, None, :] < 0)
+    np.add(cost, 10.0, out=cost, where=ca[:, :, None] * cb[:, None, :] < 0)
     perm = np.argmin(cost, axis=2)
     n = la.shape[1]
     ok = (np.sort(perm, axis=1) == np.arange(n)).all(axis=1)
-    for i in np.nonzero(~ok)[0]:
-        perm[i] = greedy_assignment(cost[i])
+    if not ok.all():
+        perm[~ok] = greedy_assignment(cost[~ok])
     rows = np.arange(perm.shape[0])[:, None]
     return perm, mac[rows, np.arange(n)[None, :], perm], ok
 

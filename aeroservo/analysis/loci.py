@@ -32,6 +32,7 @@ its "gains"), flutter and divergence crossings marked.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import control as ct
@@ -295,7 +296,7 @@ class RootLocusResult(ResultMixin):
     tf_error : float
         Largest distance of python-control's polynomial roots at ``k = 1`` from the
         state-space poles, relative to the largest pole (conditioning of the transfer
-        function form).
+        function form); NaN where ``k = 1`` is the singular gain.
     result : StabilityResult
         The continuation over ``k`` (:func:`gain_continuation`): tracked poles, crossings,
         stable intervals.
@@ -444,7 +445,10 @@ def root_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
     ref = closed_loop_poles(loop, [1.0])[0]
     tf_ref = ct.root_locus_map(loop, [1.0]).loci[0]
     tf_ref = tf_ref[np.isfinite(tf_ref)]
-    err = max(np.min(np.abs(tf_ref[:, None] - ref[None, :]), axis=1)) / np.abs(ref).max()
+    if np.isfinite(ref).all():
+        err = max(np.min(np.abs(tf_ref[:, None] - ref[None, :]), axis=1)) / np.abs(ref).max()
+    else:  # k = 1 is the singular gain: no state-space poles to compare with
+        err = math.nan
     return RootLocusResult(
         model.label,
         float(U),
