@@ -44,7 +44,7 @@ from ..errors import SectionFileError
 from .aerodynamics import FLAT_PLATE, JONES, QUASI_STEADY, RISO_B1_18, IndicialSet
 from .controllers import AngleOfAttack, HeavePD, PressureDifference
 from .descriptor import Model
-from .section import Flap, Section, typical_section
+from .section import Flap, Flaps, Section, typical_section
 from .shapes import FunctionShape, PolynomialShape, SampledShape, cubic_flap, hinged_flap
 
 __all__ = [
@@ -117,8 +117,9 @@ def model_parameter(path):
 
 
 _INDICIAL_ALIASES = {"b1-18": "riso_b1_18", "b1_18": "riso_b1_18"}
-_TABLES = ("section", "flap", "aerodynamics", "controller", "actuator", "sweep")
+_TABLES = ("section", "flap", "flap_couplings", "aerodynamics", "controller", "actuator", "sweep")
 _TWO_PI = 2.0 * math.pi
+_MATRIX_KEYS = ("mass_kg_m", "damping_kg_m_s", "stiffness_kg_m_s2")
 
 
 @dataclass(frozen=True)
@@ -163,13 +164,24 @@ class _Src:
         self.lines = text.splitlines()
 
     def line(self, table, key=None):
-        """Line number of ``key`` inside ``[table]`` (or of the table header), or None."""
-        current, header = "", None
+        """Line number of ``key`` inside ``[table]`` (or of the table header), or None.
+
+        ``table`` names the ``k``-th table of an array ``[[name]]`` as ``name[k]``
+        (``flap[1]``, ``flap[1].shape``: the sub-table after the second ``[[flap]]``).
+        """
+        current, header, counts = "", None, {}
         for i, raw in enumerate(self.lines, 1):
             s = raw.strip()
-            m = re.match(r"^\[\[?\s*([A-Za-z0-9_.\- ]+?)\s*\]\]?", s)
+            m = re.match(r"^(\[\[?)\s*([A-Za-z_][A-Za-z0-9_.\- ]*?)\s*\]\]?\s*(#.*)?$", s)
             if m:
-                current = m.group(1).replace(" ", "")
+                name = m.group(2).replace(" ", "")
+                if m.group(1) == "[[":
+                    counts[name] = counts.get(name, -1) + 1
+                    current = f"{name}[{counts[name]}]"
+                else:
+                    head, _, rest = name.partition(".")
+                    current = f"{head}[{counts[head]}]" if head in counts else head
+                    current += "." + rest if rest else ""
                 if current == table and header is None:
                     header = i
                 continue
@@ -218,7 +230,7 @@ class _Table:
             raise src.error("", name, "must be a table ([" + name + "])", data)
         self.data = data
         self.used = set()
-        allowed = _ALLOWED.get(name)
+        allowed = _ALLOWED.get(re.sub(r"\[\d+\]", "", name))
         if allowed is not None:
             for k in data:
                 if k not in allowed:
@@ -293,6 +305,32 @@ class _Table:
             raise self.err(key, f"must be {what}")
         return tuple(float(x) for x in v)
 
+    def matrix(self, key, n, what):
+        """``key`` as an ``n × n`` symmetric array of numbers (``None`` if absent)."""
+        if key not in self.data:
+            return None
+        self.used.add(key)
+        v = self.data[key]
+        rows = f"{n} rows of {n} numbers, one row and column per [[flap]] mode"
+        if (
+            not isinstance(v, list)
+            or len(v) != n
+            or any(not isinstance(r, list) or len(r) != n for r in v)
+            or any(isinstance(x, bool) or not isinstance(x, (int, float)) for r in v for x in r)
+        ):
+            raise self.err(key, f"must be an {n} × {n} array ({rows}) of {what}")
+        a = np.array(v, dtype=float)
+        if not np.all(np.isfinite(a)):
+            raise self.err(key, "must be finite")
+        if not np.allclose(a, a.T, rtol=1e-12, atol=0.0):
+            i, j = np.argwhere(~np.isclose(a, a.T, rtol=1e-12, atol=0.0))[0]
+            raise self.err(
+                key,
+                f"must be symmetric: row {i} column {j} is {a[i, j]!r}, "
+                f"row {j} column {i} is {a[j, i]!r} (rows and columns 0-based)",
+            )
+        return tuple(tuple(float(x) for x in r) for r in v)
+
     def sub(self, key):
         if key not in self.data:
             return None
@@ -361,7 +399,18 @@ _ALLOWED = {
     "flap.shape": {"type", "eps_hp", "unit", "angle_deg", "coeffs", "eps", "values"},
     "flap.mass_distribution": {"mass_kg_m", "ratio_hinge", "ratio_te", "eps", "density_kg_m2"},
     "aerodynamics": {"indicial", "A", "b", "name", "acceleration_terms"},
-    "controller": {"type", "A_y_per_m", "B_y_s_per_m", "A_alpha", "eps_ctrl", "A_dp", "eps_p"},
+    "flap_couplings": {"mass_kg_m", "damping_kg_m_s", "stiffness_kg_m_s2"},
+    "controller": {
+        "type",
+        "flap",
+        "flap_weights",
+        "A_y_per_m",
+        "B_y_s_per_m",
+        "A_alpha",
+        "eps_ctrl",
+        "A_dp",
+        "eps_p",
+    },
     "actuator": {"t_half_s"},
     "sweep": {"U_min_m_s", "U_max_m_s", "n"},
 }
@@ -629,31 +678,65 @@ def _read_aero(t):
 _CONTROLLERS = ("none", "heave_pd", "angle_of_attack", "pressure_difference")
 
 
-def _read_controller(t, flap):
+def _read_drive(t, nf):
+    """The controller's ``flap`` field: a mode index (``flap``) or weights (``flap_weights``)."""
+    if t.has("flap") and t.has("flap_weights"):
+        raise t.err(
+            "flap_weights",
+            "give either flap (the index of one mode) or flap_weights (one weight per mode), "
+            "not both",
+        )
+    modes = f"{nf} flap mode{'s' if nf != 1 else ''} ([flap] tables in order, 0-based)"
+    if t.has("flap_weights"):
+        w = t.numbers("flap_weights", what=f"an array of {nf} numbers, one weight per mode")
+        if len(w) != nf:
+            raise t.err("flap_weights", f"must hold one weight per mode: {nf} numbers, for {modes}")
+        if not all(math.isfinite(x) for x in w) or not any(w):
+            raise t.err("flap_weights", "must be finite weights, not all 0")
+        return w
+    if not t.has("flap"):
+        return 0
+    t.used.add("flap")
+    j = t.data["flap"]
+    if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < nf:
+        last = f"0..{nf - 1}" if nf > 1 else "0"
+        raise t.err("flap", f"must be the index of one of the {modes}: an integer {last}")
+    return j
+
+
+def _read_controller(t, modes):
     if t is None:
         return None
     kind = t.string("type", choices=_CONTROLLERS, required=True)
-    if kind != "none" and flap is None:
+    if kind != "none" and not modes:
         raise t.err("type", "a controller needs a [flap] (no [flap] is the rigid airfoil)")
     if kind == "none":
         t.finish(("type",), 'type = "none"')
         return None
+    drive = _read_drive(t, len(modes))
+    keys = ("type", "flap", "flap_weights")
     if kind == "heave_pd":
         A = t.number("A_y_per_m", required=True, what="β units per m")
         B = t.number("B_y_s_per_m", required=True, what="β units s per m")
-        t.finish(("type", "A_y_per_m", "B_y_s_per_m"), 'type = "heave_pd"')
-        return HeavePD(A, B)
+        t.finish(keys + ("A_y_per_m", "B_y_s_per_m"), 'type = "heave_pd"')
+        return HeavePD(A, B, flap=drive)
     if kind == "angle_of_attack":
         A = t.number("A_alpha", required=True, what="nondimensional gain")
         e = t.number("eps_ctrl", required=True, what="vane position, half chords")
-        t.finish(("type", "A_alpha", "eps_ctrl"), 'type = "angle_of_attack"')
-        return AngleOfAttack(A, e)
+        t.finish(keys + ("A_alpha", "eps_ctrl"), 'type = "angle_of_attack"')
+        return AngleOfAttack(A, e, flap=drive)
     A = t.number("A_dp", required=True, what="nondimensional gain")
     if t.has("eps_p") and isinstance(t.data["eps_p"], str):
         t.string("eps_p", choices=("constant_pressure",))
         from .sensors import constant_pressure_point
 
-        e = constant_pressure_point(flap).eps
+        if not isinstance(drive, int):
+            raise t.err(
+                "eps_p",
+                "the constant-pressure point is a property of one mode shape; with "
+                "flap_weights give a number",
+            )
+        e = constant_pressure_point(modes[drive]).eps
         if e is None:
             raise t.err(
                 "eps_p",
@@ -663,8 +746,83 @@ def _read_controller(t, flap):
         e = t.number(
             "eps_p", required=True, check=_CHORD, what='sensor position, or "constant_pressure"'
         )
-    t.finish(("type", "A_dp", "eps_p"), 'type = "pressure_difference"')
-    return PressureDifference(A, e)
+    t.finish(keys + ("A_dp", "eps_p"), 'type = "pressure_difference"')
+    return PressureDifference(A, e, flap=drive)
+
+
+def _tables(src, data, name):
+    """``[name]`` or ``[[name]]`` as a list of :class:`_Table`, and whether it is an array.
+
+    The ``k``-th table of an array is named ``name[k]`` in messages (0-based, as the
+    ``flap`` index of a controller).
+    """
+    v = data[name]
+    if not isinstance(v, list):
+        return [_Table(src, name, v)], False
+    if not v or not all(isinstance(d, dict) for d in v):
+        raise src.error("", name, f"must be a [{name}] table or [[{name}]] tables", v)
+    return [_Table(src, f"{name}[{k}]", d) for k, d in enumerate(v)], True
+
+
+#: ``[flap_couplings]`` keys: (file key, Flaps field, unit, the mode's own term, definite).
+_COUPLINGS = (
+    ("mass_kg_m", "mass", "kg m per unit β²", "m_mod", True),
+    ("damping_kg_m_s", "damping", "kg m/s per unit β²", "c_fl", False),
+    ("stiffness_kg_m_s2", "stiffness", "kg m/s² per unit β²", "k_fl", False),
+)
+
+
+def _read_flaps(src, data, section, nondim):
+    """The model's flap (``None``, a :class:`Flap` or :class:`Flaps`) and its modes."""
+    if "flap" not in data:
+        if "flap_couplings" in data:
+            raise src.error(
+                "flap_couplings", None, "needs [[flap]] tables (no [flap] is the rigid airfoil)"
+            )
+        return None, ()
+    tables, _ = _tables(src, data, "flap")
+    modes = tuple(_read_flap(t, section, nondim) for t in tables)
+    if "flap_couplings" not in data:
+        return (modes[0] if len(modes) == 1 else Flaps(modes)), modes
+    ct = _Table(src, "flap_couplings", data["flap_couplings"])
+    n, mats = len(modes), {}
+    for key, name, unit, own, definite in _COUPLINGS:
+        mats[name] = m = ct.matrix(key, n, f"numbers [{unit}]")
+        if m is None:
+            continue
+        total = np.diag([getattr(f, own) for f in modes]) + np.asarray(m)
+        low = float(np.linalg.eigvalsh(total).min())
+        if definite and low <= 0:
+            raise ct.err(
+                key,
+                f"diag(m_mod) + {key}, the modal mass matrix, must be positive definite; "
+                f"its smallest eigenvalue is {low:.6g}",
+            )
+        if not definite and low < -1e-12 * float(np.abs(total).max()):
+            raise ct.err(
+                key,
+                f"diag({own}) + {key} must be positive semidefinite (a passive structure); "
+                f"its smallest eigenvalue is {low:.6g}",
+            )
+    ct.finish()
+    keymap = {"mass": "mass_kg_m", "damping": "damping_kg_m_s", "stiffness": "stiffness_kg_m_s2"}
+    return _wrap(ct, keymap, Flaps, modes, **mats), modes
+
+
+def _read_actuator(at, nf):
+    """``t_half_s``: one number for every actuator, or an array of one per flap mode."""
+    if not (at.has("t_half_s") and isinstance(at.data["t_half_s"], list)):
+        t_half = at.number("t_half_s", 0.0, check=_NONNEG, what="actuator half time [s]")
+        at.finish()
+        return t_half
+    what = f"one number, or an array of {nf} numbers: one per flap mode ([flap] tables in order)"
+    th = at.numbers("t_half_s", what=what)
+    at.finish()
+    if len(th) != nf:
+        raise at.err("t_half_s", f"has {len(th)} numbers; must be {what}")
+    if not all(math.isfinite(x) and x >= 0 for x in th):
+        raise at.err("t_half_s", "must be finite half times >= 0 [s]")
+    return th
 
 
 def loads_case(text, path="<string>") -> Case:
@@ -711,45 +869,36 @@ def loads_case(text, path="<string>") -> Case:
     if "section" not in data:
         raise src.error("section", None, "missing: every file needs a [section] table")
     section, nondim = _read_section(_Table(src, "section", data["section"]))
-    flap = None
-    if "flap" in data:
-        fl = data["flap"]
-        if isinstance(fl, list):
-            if len(fl) != 1:
-                raise src.error(
-                    "flap", None, f"{len(fl)} [[flap]] tables: one flap mode is supported"
-                )
-            fl = fl[0]
-        flap = _read_flap(_Table(src, "flap", fl), section, nondim)
+    flap, modes = _read_flaps(src, data, section, nondim)
     ind, acc = _read_aero(
         _Table(src, "aerodynamics", data["aerodynamics"]) if "aerodynamics" in data else None
     )
-    ctrl_t = _Table(src, "controller", data["controller"]) if "controller" in data else None
-    ctrl = (
-        _wrap(
-            ctrl_t,
-            {
-                "A_y": "A_y_per_m",
-                "B_y": "B_y_s_per_m",
-                "A_alpha": "A_alpha",
-                "eps_ctrl": "eps_ctrl",
-                "A_dp": "A_dp",
-                "eps_p": "eps_p",
-            },
-            _read_controller,
-            ctrl_t,
-            flap,
-        )
-        if ctrl_t
-        else None
-    )
+    ctrl, ctrl_tables = None, []
+    if "controller" in data:
+        ctrl_tables, array = _tables(src, data, "controller")
+        keymap = {
+            "A_y": "A_y_per_m",
+            "B_y": "B_y_s_per_m",
+            "A_alpha": "A_alpha",
+            "eps_ctrl": "eps_ctrl",
+            "A_dp": "A_dp",
+            "eps_p": "eps_p",
+            "flap": "flap",
+        }
+        ctrls = [_wrap(t, keymap, _read_controller, t, modes) for t in ctrl_tables]
+        # a sensor on a singular point of the shapes is refused here, at its own table
+        plain = None
+        for t, c in zip(ctrl_tables, ctrls):
+            if isinstance(c, PressureDifference):
+                plain = plain or Model(section, flap, indicial=ind, acceleration_terms=acc)
+                _wrap(t, {"eps_p": "eps_p", "pressure": "eps_p"}, plain.pressure_at, c.eps_p)
+        if array:
+            ctrl = tuple(c for c in ctrls if c is not None) or None
+        else:
+            ctrl = ctrls[0]
     t_half = 0.0
     if "actuator" in data:
-        at = _Table(src, "actuator", data["actuator"])
-        t_half = at.number("t_half_s", 0.0, check=_NONNEG, what="actuator half time [s]")
-        at.finish()
-        if t_half > 0 and ctrl is None:
-            pass  # harmless: the lag acts on β_off only
+        t_half = _read_actuator(_Table(src, "actuator", data["actuator"]), len(modes))
     U_range, n = None, 200
     if "sweep" in data:
         sw = _Table(src, "sweep", data["sweep"])
@@ -767,7 +916,7 @@ def loads_case(text, path="<string>") -> Case:
             if not hi > lo:
                 raise sw.err("U_max_m_s", f"must be > U_min_m_s = {lo:g}")
             U_range = (lo, hi)
-    model_table = ctrl_t if ctrl_t is not None else top
+    model_table = ctrl_tables[0] if len(ctrl_tables) == 1 else top
     model = _wrap(
         model_table,
         {"eps_p": "eps_p", "pressure": "eps_p"},
@@ -879,17 +1028,49 @@ def _shape_lines(shape, sample):
     raise ValueError(f"cannot write a {type(shape).__name__} mode shape to a section file")
 
 
-def _single_flap(model):
-    """The model's one flap (or ``None``); several flap modes are refused for now."""
-    flaps = getattr(model, "flaps", None)
-    if flaps is not None and not isinstance(flaps, Flap):
-        flaps = tuple(flaps)
-        if len(flaps) > 1:
+def _matrix_text(rows):
+    """A square matrix as a TOML array of arrays, one row a line."""
+    return "[\n" + "".join(f"    {_toml(tuple(r))},\n" for r in rows) + "]"
+
+
+def _controller_items(c, nf):
+    """The keys of one built-in controller's table."""
+    if type(c) is HeavePD:
+        items = [("type", "heave_pd"), ("A_y_per_m", float(c.A_y)), ("B_y_s_per_m", float(c.B_y))]
+    elif type(c) is AngleOfAttack:
+        items = [
+            ("type", "angle_of_attack"),
+            ("A_alpha", float(c.A_alpha)),
+            ("eps_ctrl", float(c.eps_ctrl)),
+        ]
+    elif type(c) is PressureDifference:
+        items = [
+            ("type", "pressure_difference"),
+            ("A_dp", float(c.A_dp)),
+            ("eps_p", float(c.eps_p)),
+        ]
+    else:
+        raise ValueError(
+            f"cannot write a {type(c).__name__} controller: a section file holds "
+            "heave_pd, angle_of_attack or pressure_difference"
+        )
+    if isinstance(c.flap, tuple):
+        items.insert(1, ("flap_weights", c.flap))
+    elif nf > 1 or c.flap != 0:
+        items.insert(1, ("flap", int(c.flap)))
+    return items
+
+
+def _check_couplings(flaps):
+    """Refuse the couplings a file would refuse (it reads back what it writes)."""
+    for _, name, _, own, definite in _COUPLINGS:
+        total = np.diag([getattr(f, own) for f in flaps.modes]) + np.asarray(getattr(flaps, name))
+        low = float(np.linalg.eigvalsh(total).min())
+        if not definite and low < -1e-12 * float(np.abs(total).max()):
             raise ValueError(
-                f"the model has {len(flaps)} flap modes; a section file holds one for now"
+                f"the flap {name} matrix diag({own}) + {name} is not positive semidefinite "
+                f"(smallest eigenvalue {low:.6g}); a section file holds passive couplings only"
             )
-        return flaps[0] if flaps else None
-    return model.flap
 
 
 def dumps_case(case_or_model, *, sample=None) -> str:
@@ -909,16 +1090,17 @@ def dumps_case(case_or_model, *, sample=None) -> str:
     model = case.model if case else case_or_model
     if not isinstance(model, Model):
         raise TypeError(f"expected a Case or a Model, got {type(case_or_model).__name__}")
-    s, f, c = model.section, _single_flap(model), model.controller
-    out = ["# aeroservo section file (docs/theory.md §1-§6); written by dump_case", ""]
+    s = model.section
+    out = ["# aeroservo section file (docs/theory.md §1-§6, §12); written by dump_case", ""]
     if model.name:
         out += [f"name = {_toml(model.name)}", ""]
 
-    def table(name, items, comments=None):
-        out.append(f"[{name}]")
+    def table(name, items, comments=None, array=False):
+        out.append(f"[[{name}]]" if array else f"[{name}]")
         for k, v in items:
             note = (comments or {}).get(k)
-            out.append(f"{k} = {_toml(v)}" + (f"  # {note}" if note else ""))
+            text = _matrix_text(v) if k in _MATRIX_KEYS else _toml(v)
+            out.append(f"{k} = {text}" + (f"  # {note}" if note else ""))
         out.append("")
 
     table(
@@ -940,7 +1122,8 @@ def dumps_case(case_or_model, *, sample=None) -> str:
             "omega_alpha_rad_s": f"{s.omega_alpha / _TWO_PI:.6g} Hz",
         },
     )
-    if f is not None:
+    several = isinstance(model.flap, Flaps)
+    for f in model.flaps:
         table(
             "flap",
             [
@@ -951,8 +1134,18 @@ def dumps_case(case_or_model, *, sample=None) -> str:
                 ("Ims_kg_m", f.Ims),
             ],
             {"omega_fl_rad_s": f"{f.omega_fl / _TWO_PI:.6g} Hz"},
+            array=several,
         )
         table("flap.shape", _shape_lines(f.shape, sample))
+    if several:
+        _check_couplings(model.flap)
+        items = [
+            (key, getattr(model.flap, name))
+            for key, name, *_ in _COUPLINGS
+            if np.any(np.asarray(getattr(model.flap, name)))
+        ]
+        if items or model.nf == 1:  # one mode in a Flaps: the table says so
+            table("flap_couplings", items)
     ind = model.indicial
     named = next((k for k, v in NAMED_INDICIAL.items() if v == ind), None)
     if named:
@@ -960,32 +1153,10 @@ def dumps_case(case_or_model, *, sample=None) -> str:
     else:
         items = [("A", ind.A), ("b", ind.b), ("name", ind.name)]
     table("aerodynamics", items + [("acceleration_terms", model.acceleration_terms)])
-    if c is not None:
-        if type(c) is HeavePD:
-            items = [
-                ("type", "heave_pd"),
-                ("A_y_per_m", float(c.A_y)),
-                ("B_y_s_per_m", float(c.B_y)),
-            ]
-        elif type(c) is AngleOfAttack:
-            items = [
-                ("type", "angle_of_attack"),
-                ("A_alpha", float(c.A_alpha)),
-                ("eps_ctrl", float(c.eps_ctrl)),
-            ]
-        elif type(c) is PressureDifference:
-            items = [
-                ("type", "pressure_difference"),
-                ("A_dp", float(c.A_dp)),
-                ("eps_p", float(c.eps_p)),
-            ]
-        else:
-            raise ValueError(
-                f"cannot write a {type(c).__name__} controller: a section file holds "
-                "heave_pd, angle_of_attack or pressure_difference"
-            )
-        table("controller", items)
-    if model.t_half or c is not None:
+    c = model.controller
+    for ci in model.controllers:
+        table("controller", _controller_items(ci, model.nf), array=isinstance(c, tuple))
+    if isinstance(model.t_half, tuple) or model.t_half or c is not None:
         table("actuator", [("t_half_s", model.t_half)])
     if case is not None and case.U_range is not None:
         table(
