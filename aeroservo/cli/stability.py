@@ -130,7 +130,9 @@ def run(args) -> int:
         U_range, n = _speeds(args, case.U_range, case.n, default_speed_range(model))
         name = model.label
         models, labels = {name: model}, {}
-        header = f"{args.file}: {name}, t½ = {model.t_half:g} s"
+        th = model.t_half  # one number, or one per flap mode
+        th = f"{th:g}" if not isinstance(th, tuple) else ", ".join(f"{t:g}" for t in th)
+        header = f"{args.file}: {name}, t½ = {th} s"
     else:
         from ..paper.reference import CONFIGURATIONS, LABELS, reference_model
 

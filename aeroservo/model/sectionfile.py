@@ -19,16 +19,22 @@ Tables (units in the key names; docs/theory.md §1-§4 for the symbols)::
     [flap.shape] type = "hinged" | "cubic" | "polynomial" | "sampled", and its keys
     [flap.mass_distribution]  mass_kg_m, ratio_hinge, ratio_te  (linear, (T.60))
                  -- or eps, density_kg_m2 (sampled, linear between points)
+    [flap_couplings]  mass_kg_m, damping_kg_m_s, stiffness_kg_m_s2: n × n symmetric arrays
+                 of numbers, the mode-mode couplings of docs/theory.md §12 (T.110)-(T.111)
     [aerodynamics]  indicial = "riso_b1_18" | "flat_plate" | "jones" | "quasi_steady"
                  -- or A, b (and name); acceleration_terms
     [controller] type = "none" | "heave_pd" | "angle_of_attack" | "pressure_difference"
                  A_y_per_m, B_y_s_per_m | A_alpha, eps_ctrl | A_dp, eps_p
-                 (eps_p = "constant_pressure": the point of docs/theory.md §6, (T.58))
-    [actuator]   t_half_s
+                 (eps_p = "constant_pressure": the point of docs/theory.md §6, (T.58));
+                 flap = j (the mode it drives, 0-based) | flap_weights = [w_0, .., w_n-1]
+    [actuator]   t_half_s (one number, or an array of one per flap mode)
     [sweep]      U_min_m_s, U_max_m_s, n
 
-No ``[flap]`` is the rigid airfoil.  ``[[flap]]`` (an array of tables) is read as well, so
-that several flap modes can be added later; one is supported now.
+No ``[flap]`` is the rigid airfoil.  Several flap modes are ``[[flap]]`` tables, one per mode
+in order (mode ``j`` is the ``j``-th, from 0), each followed by its own ``[flap.shape]``;
+they make a :class:`~aeroservo.model.section.Flaps` (as does one ``[[flap]]`` with a
+``[flap_couplings]``).  Several controllers are ``[[controller]]`` tables (a tuple of
+controllers, even of one); their ``flap`` is the Python controllers' ``flap`` field.
 """
 
 from __future__ import annotations
@@ -311,14 +317,14 @@ class _Table:
             return None
         self.used.add(key)
         v = self.data[key]
-        rows = f"{n} rows of {n} numbers, one row and column per [[flap]] mode"
+        rows = f"{n} rows of {n} {what}, one row and column per [flap] mode"
         if (
             not isinstance(v, list)
             or len(v) != n
             or any(not isinstance(r, list) or len(r) != n for r in v)
             or any(isinstance(x, bool) or not isinstance(x, (int, float)) for r in v for x in r)
         ):
-            raise self.err(key, f"must be an {n} × {n} array ({rows}) of {what}")
+            raise self.err(key, f"must be an array of {rows}")
         a = np.array(v, dtype=float)
         if not np.all(np.isfinite(a)):
             raise self.err(key, "must be finite")
@@ -326,8 +332,8 @@ class _Table:
             i, j = np.argwhere(~np.isclose(a, a.T, rtol=1e-12, atol=0.0))[0]
             raise self.err(
                 key,
-                f"must be symmetric: row {i} column {j} is {a[i, j]!r}, "
-                f"row {j} column {i} is {a[j, i]!r} (rows and columns 0-based)",
+                f"must be symmetric: row {i} column {j} is {float(a[i, j])!r}, "
+                f"row {j} column {i} is {float(a[j, i])!r} (rows and columns 0-based)",
             )
         return tuple(tuple(float(x) for x in r) for r in v)
 
@@ -1170,8 +1176,10 @@ def dumps_case(case_or_model, *, sample=None) -> str:
 def dump_case(case_or_model, path, *, sample=None) -> None:
     """Write a :class:`Case` or :class:`Model` to a section file (whole or not at all).
 
-    Every model with one flap and a built-in controller round-trips exactly (floats are
-    written with ``repr``, frequencies in rad/s).  A :class:`FunctionShape` holds a Python
+    Every model of built-in controllers round-trips exactly, with one flap or several
+    modes and their couplings (floats are written with ``repr``, frequencies in rad/s).
+    Damping and stiffness couplings must leave ``diag(c_fl) + damping`` and
+    ``diag(k_fl) + stiffness`` positive semidefinite, as a file requires.  A :class:`FunctionShape` holds a Python
     callable and is refused unless ``sample=N``: it is then written as a sampled shape
     through ``N`` points (and reads back as a :class:`SampledShape`, not an equal shape).
 
