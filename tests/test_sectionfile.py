@@ -416,3 +416,439 @@ def test_file_keys_address_the_same_model_field(key):
     new = 1.1 * old if old != 0 else 0.01
     via_file = loads_case(_with_key(dumps_case(model), table, k, new, path)).model
     assert via_file == set_parameter(model, path, scale * new)
+
+
+# ------------------------------------------------------------------ several flap modes
+def _eigenvalues(model, U):
+    from scipy.linalg import eig
+
+    E, A, _ = model.descriptor([U])
+    lam = eig(A[0], E[0], right=False)
+    return lam[np.isfinite(lam)]
+
+
+def _two_mode_python_model():
+    """The example two_flap_modes.toml built in Python from its description."""
+    from scipy.integrate import quad
+
+    from aeroservo.model.section import Flaps
+
+    ref = reference_model("dp_08")  # the paper's Table 1 section and flap
+    b = ref.section.b
+    mode0 = ref.flap.replace(zeta_fl=0.02)
+    rho2d = Flap.linear_density(1.65, b, 0.8, 1.168, 0.832)  # the paper's flap (T.60)
+    mode1 = Flap.from_mass_distribution(
+        cubic_flap(0.9, 1.0), b, 2 * math.pi * 80.0, rho2d, zeta_fl=0.02
+    )
+    # the file's mass coupling, 2.0144e-7, is b³ ∫ ū_0 ū_1 ρ2D dε over the aft mode (T.110)
+    m01 = (
+        b**3
+        * quad(
+            lambda e: (
+                float(mode0.shape.u(np.array([e]))[0] * mode1.shape.u(np.array([e]))[0])
+                * float(rho2d(e))
+            ),
+            0.9,
+            1.0,
+            epsabs=0.0,
+            epsrel=1e-12,
+        )[0]
+    )
+    assert m01 == pytest.approx(2.0144e-7, rel=5e-5)
+    flaps = Flaps((mode0, mode1), mass=((0.0, 2.0144e-7), (2.0144e-7, 0.0)))
+    return Model(
+        ref.section,
+        flaps,
+        controller=(PressureDifference(0.13, -0.8, flap=0), AngleOfAttack(0.2, -1.0, flap=1)),
+        t_half=(0.004, 0.002),
+        name="reference section, two flap modes",
+    )
+
+
+def test_two_flap_modes_example_is_the_python_model():
+    from aeroservo.analysis.stability import stability
+
+    assert "two_flap_modes" in examples()
+    case = load_case(example_path("two_flap_modes"))
+    model = _two_mode_python_model()
+    m = case.model
+    assert case.U_range == (1.0, 300.0) and case.n == 300
+    # everything but mode 1's inertia (one quadrature of the density each way) is equal
+    assert m.flap.modes[0] == model.flap.modes[0]
+    assert m.flap.mass == model.flap.mass
+    assert m.controller == model.controller and m.t_half == model.t_half
+    f_file, f_py = m.flap.modes[1], model.flap.modes[1]
+    assert f_file.shape == f_py.shape and f_file.omega_fl == f_py.omega_fl
+    for name in ("m_mod", "Ins", "Ims"):
+        assert getattr(f_file, name) == pytest.approx(getattr(f_py, name), rel=1e-12)
+    for U in (5.0, 60.0, 150.0):
+        lam_file, lam_py = _eigenvalues(m, U), _eigenvalues(model, U)
+        assert lam_file.size == lam_py.size == m.n_states
+        gap = np.abs(lam_file[:, None] - lam_py[None, :]).min(axis=1)
+        assert np.all(gap <= 1e-8 * np.maximum(np.abs(lam_file), 1.0))
+    r_file = stability(m, case.U_range, case.n)
+    r_py = stability(model, (1.0, 300.0), 300)
+    assert len(r_file.crossings) == len(r_py.crossings) > 0
+    for a, c in zip(r_file.crossings, r_py.crossings):
+        assert (a.kind, a.mode) == (c.kind, c.mode)
+        assert a.U == pytest.approx(c.U, rel=1e-7)
+
+
+def test_two_flap_modes_example_runs_from_the_command_line(capsys):
+    from aeroservo.cli import main
+
+    assert main(["stability", example_path("two_flap_modes")]) == 0
+    out = capsys.readouterr().out
+    assert "two flap modes" in out and "t½ = 0.004, 0.002 s" in out
+
+
+def _two_mode_text():
+    with open(example_path("two_flap_modes"), encoding="utf-8") as fh:
+        return fh.read()
+
+
+def test_single_tables_in_a_two_mode_file():
+    t = _two_mode_text()
+    # one [controller] driving mode 1, one t_half for both actuators
+    head, tail = t.split("[[controller]]", 1)
+    one = (
+        head + '[controller]\ntype = "heave_pd"\nflap = 1\nA_y_per_m = -500.0\n'
+        "B_y_s_per_m = -25.0\n\n[actuator]\nt_half_s = 0.003\n"
+    )
+    m = loads_case(one).model
+    assert m.controller == HeavePD(-500.0, -25.0, flap=1)
+    assert m.t_half == 0.003 and m.t_halves == (0.003, 0.003)
+    # flap_weights: one controller driving both modes
+    w = t.replace("flap = 1\n", "flap_weights = [0.25, 1.0]\n")
+    assert loads_case(w).model.controller[1] == AngleOfAttack(0.2, -1.0, flap=(0.25, 1.0))
+    # no [flap_couplings]: the modes are independent
+    nc = t.split("[flap_couplings]")[0] + "[aerodynamics]" + t.split("[aerodynamics]")[1]
+    assert loads_case(nc).model.flap.mass == ((0.0, 0.0), (0.0, 0.0))
+    # constant_pressure on a mode: the point of that mode's shape (T.58)
+    from aeroservo.model.sensors import constant_pressure_point
+
+    cp = t.replace("eps_p = -0.8", 'eps_p = "constant_pressure"')
+    cp = cp.replace("flap = 0 ", "flap = 1 ", 1)
+    c = loads_case(cp).model.controller[0]
+    assert c.flap == 1 and c.eps_p == constant_pressure_point(cubic_flap(0.9)).eps
+
+
+def test_multi_mode_round_trips_with_and_without_couplings(tmp_path):
+    from aeroservo.model.section import Flaps
+
+    ref = reference_model("flap")
+    sec, f0 = ref.section, ref.flap
+    f1 = Flap(hinged_flap(0.6, "deg"), 400.0, 2e-6, -3e-3, -2e-3, 0.01)
+    f2 = Flap(PolynomialShape(0.3, (0.0, 0.1, -0.2)), 150.0, 1e-5, 1e-3, 4e-4)
+    ctrls = (
+        HeavePD(-500.0, -25.0, flap=2),
+        AngleOfAttack(1.0, -2.0, flap=(0.5, -1.0, 0.25)),
+        PressureDifference(0.13, -0.8),
+    )
+    k = 0.37
+    cases = [
+        Model(sec, (f0, f1), controller=ctrls[2]),
+        Model(sec, (f0, f1, f2), controller=ctrls, t_half=(0.0, 0.002, 0.01)),
+        Model(
+            sec,
+            Flaps(
+                (f0, f1, f2),
+                mass=((0.0, 1e-7, 0.0), (1e-7, 0.0, -2e-7), (0.0, -2e-7, 0.0)),
+                damping=((1e-4, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
+                stiffness=((k, -k, 0.0), (-k, k, 0.0), (0.0, 0.0, 0.0)),
+            ),
+            indicial=JONES,
+            controller=ctrls[:2],
+            t_half=0.004,
+            acceleration_terms=False,
+            name="three modes",
+        ),
+        Model(sec, Flaps((f0,)), controller=(ctrls[2],), t_half=(0.001,)),
+        Model(sec, f0, controller=(ctrls[2],)),
+    ]
+    for i, model in enumerate(cases):
+        path = tmp_path / f"m{i}.toml"
+        dump_case(Case(model, (2.0, 200.0), 50), path)
+        back = load_case(path)
+        assert back == Case(model, (2.0, 200.0), 50)
+        assert type(back.model.flap) is type(model.flap)
+        for X, Y in zip(model.descriptor([80.0]), back.model.descriptor([80.0])):
+            np.testing.assert_array_equal(X, Y)
+
+
+@st.composite
+def multi_mode_models(draw):
+    from aeroservo.model.section import Flaps
+
+    sec = reference_model("flap").section
+    n = draw(st.integers(2, 3))
+    modes = []
+    for _ in range(n):
+        eps_hp = draw(_f(-0.5, 0.9))
+        shape = draw(
+            st.sampled_from(
+                [
+                    hinged_flap(eps_hp),
+                    cubic_flap(eps_hp, 1.0),
+                    PolynomialShape(eps_hp, (0.0, 0.3, -1.0), unit="deg"),
+                ]
+            )
+        )
+        modes.append(
+            Flap(
+                shape,
+                draw(_f(0.0, 2000.0)),
+                draw(_f(1e-8, 1.0)),
+                draw(_f(-1.0, 1.0)),
+                draw(_f(-1.0, 1.0)),
+                draw(_f(0.0, 0.2)),
+            )
+        )
+    mm = [f.m_mod for f in modes]
+    mass = damping = stiffness = None
+    if draw(st.booleans()):
+        # |M_ij| < sqrt(m_i m_j)/(n-1): diag(m_mod) + mass stays positive definite
+        mass = np.zeros((n, n))
+        for i in range(n):
+            for j in range(i + 1, n):
+                mass[i, j] = mass[j, i] = draw(_f(-0.9, 0.9)) * math.sqrt(mm[i] * mm[j]) / (n - 1)
+        k, c = draw(_f(0.0, 1e3)), draw(_f(0.0, 1.0))
+        tie = np.zeros((n, n))
+        tie[:2, :2] = [[1.0, -1.0], [-1.0, 1.0]]  # a spring and a damper between modes 0, 1
+        stiffness, damping = k * tie, c * tie
+    flap = Flaps(tuple(modes), mass=mass, damping=damping, stiffness=stiffness)
+    ctrls = []
+    for _ in range(draw(st.integers(0, 3))):
+        drive = draw(
+            st.one_of(
+                st.integers(0, n - 1),
+                st.lists(_f(-2.0, 2.0), min_size=n, max_size=n).filter(any).map(tuple),
+            )
+        )
+        kind = draw(st.sampled_from(["heave", "aoa", "dp"]))
+        if kind == "heave":
+            ctrls.append(HeavePD(draw(_f(-1e3, 1e3)), draw(_f(-100.0, 100.0)), flap=drive))
+        elif kind == "aoa":
+            ctrls.append(AngleOfAttack(draw(_f(-3.0, 3.0)), draw(_f(-3.0, 1.0)), flap=drive))
+        else:
+            e = draw(_f(-0.95, 0.95))
+            if any(f.shape.kinked and abs(e - f.eps_hp) < 0.02 for f in modes):
+                e = -0.97
+            ctrls.append(PressureDifference(draw(_f(-2.0, 2.0)), e, flap=drive))
+    ctrl = draw(st.sampled_from([None if not ctrls else tuple(ctrls), ctrls[0] if ctrls else None]))
+    t_half = draw(
+        st.one_of(
+            st.sampled_from([0.0, 0.003]),
+            st.lists(_f(0.0, 0.1), min_size=n, max_size=n).map(tuple),
+        )
+    )
+    return Model(sec, flap, controller=ctrl, t_half=t_half)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(multi_mode_models())
+def test_every_multi_mode_model_round_trips(model):
+    back = loads_case(dumps_case(model)).model
+    assert back == model
+    with np.errstate(all="ignore"):
+        try:
+            mats = model.descriptor([60.0])
+        except ZeroDivisionError:  # e.g. weights with Σ w_j H_dydx,j = 0
+            return
+        for X, Y in zip(mats, back.descriptor([60.0])):
+            np.testing.assert_array_equal(X, Y)
+
+
+def test_couplings_a_file_cannot_hold_are_refused_on_writing():
+    from aeroservo.model.section import Flaps
+
+    f0 = reference_model("flap").flap
+    model = Model(reference_model("flap").section, Flaps((f0, f0), stiffness=((0, 5.0), (5.0, 0))))
+    with pytest.raises(ValueError, match="positive semidefinite"):
+        dumps_case(model)
+
+
+#: (what is wrong, edit of two_flap_modes.toml, the key the error must name, its table)
+BAD_MULTI = [
+    (
+        "too many t_half",
+        lambda t: t.replace("[0.004, 0.002]", "[0.004, 0.002, 0.001]"),
+        "t_half_s",
+        "actuator",
+    ),
+    ("too few t_half", lambda t: t.replace("[0.004, 0.002]", "[0.004]"), "t_half_s", "actuator"),
+    (
+        "negative t_half",
+        lambda t: t.replace("[0.004, 0.002]", "[0.004, -0.002]"),
+        "t_half_s",
+        "actuator",
+    ),
+    (
+        "flap index out of range",
+        lambda t: t.replace("flap = 1\n", "flap = 2\n"),
+        "flap",
+        "controller[1]",
+    ),
+    (
+        "negative flap index",
+        lambda t: t.replace("flap = 1\n", "flap = -1\n"),
+        "flap",
+        "controller[1]",
+    ),
+    (
+        "flap index not an integer",
+        lambda t: t.replace("flap = 1\n", "flap = 1.0\n"),
+        "flap",
+        "controller[1]",
+    ),
+    (
+        "flap index with one mode",
+        lambda t: _t().replace("eps_p = -0.8", "eps_p = -0.8\nflap = 1"),
+        "flap",
+        "controller",
+    ),
+    (
+        "wrong number of weights",
+        lambda t: t.replace("flap = 1\n", "flap_weights = [1.0, 0.5, 0.2]\n"),
+        "flap_weights",
+        "controller[1]",
+    ),
+    (
+        "weights all zero",
+        lambda t: t.replace("flap = 1\n", "flap_weights = [0.0, 0.0]\n"),
+        "flap_weights",
+        "controller[1]",
+    ),
+    (
+        "index and weights",
+        lambda t: t.replace("flap = 1\n", "flap = 1\nflap_weights = [0.0, 1.0]\n"),
+        "flap_weights",
+        "controller[1]",
+    ),
+    (
+        "constant pressure of weights",
+        lambda t: t.replace("flap = 0 ", "flap_weights = [1.0, 1.0] ").replace(
+            "eps_p = -0.8", 'eps_p = "constant_pressure"'
+        ),
+        "eps_p",
+        "controller[0]",
+    ),
+    (
+        "coupling rows",
+        lambda t: t.replace("    [2.0144e-7, 0.0],\n", ""),
+        "mass_kg_m",
+        "flap_couplings",
+    ),
+    (
+        "coupling columns",
+        lambda t: t.replace("[0.0, 2.0144e-7],", "[0.0, 2.0144e-7, 0.0],"),
+        "mass_kg_m",
+        "flap_couplings",
+    ),
+    (
+        "coupling not numbers",
+        lambda t: t.replace("[0.0, 2.0144e-7],", '[0.0, "2.0144e-7"],'),
+        "mass_kg_m",
+        "flap_couplings",
+    ),
+    (
+        "coupling not symmetric",
+        lambda t: t.replace("[0.0, 2.0144e-7],", "[0.0, 2.1e-7],"),
+        "mass_kg_m",
+        "flap_couplings",
+    ),
+    (
+        "mass matrix not positive definite",
+        lambda t: t.replace("2.0144e-7", "5e-7"),
+        "mass_kg_m",
+        "flap_couplings",
+    ),
+    (
+        "stiffness matrix indefinite",
+        lambda t: t.replace(
+            "# damping_kg_m_s", "stiffness_kg_m_s2 = [[0.0, 1.0], [1.0, 0.0]]\n# damping_kg_m_s"
+        ),
+        "stiffness_kg_m_s2",
+        "flap_couplings",
+    ),
+    (
+        "damping matrix indefinite",
+        lambda t: t.replace(
+            "# damping_kg_m_s", "damping_kg_m_s = [[0.0, 1e-3], [1e-3, 0.0]]\n# damping_kg_m_s"
+        ),
+        "damping_kg_m_s",
+        "flap_couplings",
+    ),
+    (
+        "unknown coupling key",
+        lambda t: t.replace("mass_kg_m = [", "mass = ["),
+        "mass",
+        "flap_couplings",
+    ),
+    (
+        "couplings of the rigid airfoil",
+        lambda t: _t().split("[flap]")[0] + "[flap_couplings]\nmass_kg_m = [[0.0]]\n",
+        "flap_couplings",
+        "flap_couplings",
+    ),
+    (
+        "bad key of the second mode",
+        lambda t: t.replace("f_fl_Hz = 80.0\nzeta_fl = 0.02", "f_fl_Hz = 80.0\nzeta_fl = -0.02"),
+        "zeta_fl",
+        "flap[1]",
+    ),
+    (
+        "bad shape of the second mode",
+        lambda t: t.replace("eps_hp = 0.9", "eps_hp = 1.9"),
+        "eps_hp",
+        "flap[1].shape",
+    ),
+    (
+        "second controller unknown key",
+        lambda t: t.replace("A_alpha = 0.2", "A_aoa = 0.2"),
+        "A_aoa",
+        "controller[1]",
+    ),
+    (
+        "sensor on the second mode's kinked hinge",
+        lambda t: (
+            t.replace("eps_hp = 0.9\nangle_deg = 1.0", 'eps_hp = 0.9\ntype = "hinged"')
+            .replace('type = "cubic"\neps_hp = 0.9', "eps_hp = 0.9")
+            .replace("eps_p = -0.8", "eps_p = 0.9")
+        ),
+        "eps_p",
+        "controller[0]",
+    ),
+]
+
+
+@pytest.mark.parametrize("what, edit, key, table", BAD_MULTI, ids=[b[0] for b in BAD_MULTI])
+def test_malformed_multi_mode_file_is_one_clear_error(what, edit, key, table, tmp_path, capsys):
+    from aeroservo.cli import main
+
+    path = tmp_path / "bad.toml"
+    text = edit(_two_mode_text())
+    assert text != _two_mode_text() and text != _t()
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(SectionFileError) as exc:
+        load_case(path)
+    msg = str(exc.value)
+    assert "\n" not in msg and str(path) in msg and key in msg
+    assert exc.value.table == table and f"[{table}]" in msg
+    assert exc.value.line is not None
+    lines = text.splitlines()
+    if key in ("t_half_s", "flap", "flap_weights", "mass_kg_m", "zeta_fl", "eps_hp", "A_aoa"):
+        assert lines[exc.value.line - 1].split("=")[0].strip() == key
+    assert main(["stability", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and key in err
+
+
+def test_errors_point_at_the_table_of_the_mode():
+    # the second [[flap]]'s zeta_fl, not the first one's
+    text = _two_mode_text().replace(
+        "f_fl_Hz = 80.0\nzeta_fl = 0.02", "f_fl_Hz = 80.0\nzeta_fl = -0.02"
+    )
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if s == "zeta_fl = -0.02")
+    with pytest.raises(SectionFileError, match=rf"x.toml:{line}: \[flap\[1\]\] zeta_fl = -0.02"):
+        loads_case(text, "x.toml")
