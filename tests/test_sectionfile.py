@@ -852,3 +852,16 @@ def test_errors_point_at_the_table_of_the_mode():
     line = next(i for i, s in enumerate(text.splitlines(), 1) if s == "zeta_fl = -0.02")
     with pytest.raises(SectionFileError, match=rf"x.toml:{line}: \[flap\[1\]\] zeta_fl = -0.02"):
         loads_case(text, "x.toml")
+
+
+def test_the_documented_two_mode_tables_are_the_example():
+    import pathlib
+
+    doc = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "theory.md").read_text("utf-8")
+    part = doc.split("**Several flap modes**", 1)[1]
+    snippet = part.split("```toml\n", 1)[1].split("```", 1)[0]
+    t = _two_mode_text()
+    head = t.split("\n[[flap]]", 1)[0] + "\n"  # name and [section]
+    aero = "\n[aerodynamics]" + t.split("\n[aerodynamics]", 1)[1].split("\n[[controller]]")[0]
+    case = loads_case(head + snippet + aero + "\n[sweep]" + t.split("\n[sweep]", 1)[1])
+    assert case == load_case(example_path("two_flap_modes"))
