@@ -659,13 +659,15 @@ def test_every_multi_mode_model_round_trips(model):
             np.testing.assert_array_equal(X, Y)
 
 
-def test_couplings_a_file_cannot_hold_are_refused_on_writing():
+def test_indefinite_couplings_round_trip():
+    # the file holds every Flaps: a coupling spring with an indefinite stiffness matrix too
     from aeroservo.model.section import Flaps
 
     f0 = reference_model("flap").flap
-    model = Model(reference_model("flap").section, Flaps((f0, f0), stiffness=((0, 5.0), (5.0, 0))))
-    with pytest.raises(ValueError, match="positive semidefinite"):
-        dumps_case(model)
+    k = 2.0 * f0.k_fl  # diag(k_fl) + stiffness has eigenvalues k_fl ± 2 k_fl: indefinite
+    model = Model(reference_model("flap").section, Flaps((f0, f0), stiffness=((0, k), (k, 0))))
+    assert np.linalg.eigvalsh(model.flap.K).min() < 0
+    assert loads_case(dumps_case(model)).model == model
 
 
 #: (what is wrong, edit of two_flap_modes.toml, the key the error must name, its table)
@@ -764,19 +766,11 @@ BAD_MULTI = [
         "flap_couplings",
     ),
     (
-        "stiffness matrix indefinite",
+        "stiffness matrix not symmetric",
         lambda t: t.replace(
-            "# damping_kg_m_s", "stiffness_kg_m_s2 = [[0.0, 1.0], [1.0, 0.0]]\n# damping_kg_m_s"
+            "# damping_kg_m_s", "stiffness_kg_m_s2 = [[0.0, 1.0], [2.0, 0.0]]\n# damping_kg_m_s"
         ),
         "stiffness_kg_m_s2",
-        "flap_couplings",
-    ),
-    (
-        "damping matrix indefinite",
-        lambda t: t.replace(
-            "# damping_kg_m_s", "damping_kg_m_s = [[0.0, 1e-3], [1e-3, 0.0]]\n# damping_kg_m_s"
-        ),
-        "damping_kg_m_s",
         "flap_couplings",
     ),
     (

@@ -794,7 +794,7 @@ def _read_flaps(src, data, section, nondim):
     n, mats = len(modes), {}
     for key, name, unit, own, definite in _COUPLINGS:
         mats[name] = m = ct.matrix(key, n, f"numbers [{unit}]")
-        if m is None:
+        if m is None or not definite:  # damping and stiffness: any symmetric coupling
             continue
         total = np.diag([getattr(f, own) for f in modes]) + np.asarray(m)
         low = float(np.linalg.eigvalsh(total).min())
@@ -802,12 +802,6 @@ def _read_flaps(src, data, section, nondim):
             raise ct.err(
                 key,
                 f"diag(m_mod) + {key}, the modal mass matrix, must be positive definite; "
-                f"its smallest eigenvalue is {low:.6g}",
-            )
-        if not definite and low < -1e-12 * float(np.abs(total).max()):
-            raise ct.err(
-                key,
-                f"diag({own}) + {key} must be positive semidefinite (a passive structure); "
                 f"its smallest eigenvalue is {low:.6g}",
             )
     ct.finish()
@@ -1067,18 +1061,6 @@ def _controller_items(c, nf):
     return items
 
 
-def _check_couplings(flaps):
-    """Refuse the couplings a file would refuse (it reads back what it writes)."""
-    for _, name, _, own, definite in _COUPLINGS:
-        total = np.diag([getattr(f, own) for f in flaps.modes]) + np.asarray(getattr(flaps, name))
-        low = float(np.linalg.eigvalsh(total).min())
-        if not definite and low < -1e-12 * float(np.abs(total).max()):
-            raise ValueError(
-                f"the flap {name} matrix diag({own}) + {name} is not positive semidefinite "
-                f"(smallest eigenvalue {low:.6g}); a section file holds passive couplings only"
-            )
-
-
 def dumps_case(case_or_model, *, sample=None) -> str:
     """The section-file text of a :class:`Case` or a :class:`Model` (see :func:`dump_case`).
 
@@ -1144,7 +1126,6 @@ def dumps_case(case_or_model, *, sample=None) -> str:
         )
         table("flap.shape", _shape_lines(f.shape, sample))
     if several:
-        _check_couplings(model.flap)
         items = [
             (key, getattr(model.flap, name))
             for key, name, *_ in _COUPLINGS
@@ -1178,8 +1159,7 @@ def dump_case(case_or_model, path, *, sample=None) -> None:
 
     Every model of built-in controllers round-trips exactly, with one flap or several
     modes and their couplings (floats are written with ``repr``, frequencies in rad/s).
-    Damping and stiffness couplings must leave ``diag(c_fl) + damping`` and
-    ``diag(k_fl) + stiffness`` positive semidefinite, as a file requires.  A :class:`FunctionShape` holds a Python
+    A :class:`FunctionShape` holds a Python
     callable and is refused unless ``sample=N``: it is then written as a sampled shape
     through ``N`` points (and reads back as a :class:`SampledShape`, not an equal shape).
 
