@@ -36,6 +36,7 @@ import numpy as np
 
 from ..errors import SingularLoopError
 from .controllers import lag_rate
+from .descriptor import Model
 from .signals import point_name, sensor_points, vector_names
 
 __all__ = ["blocks", "closed_loop", "interconnect_plant", "plant", "sysname", "SingularLoopError"]
@@ -110,6 +111,7 @@ def blocks(model, U, sensors=None) -> dict:
         still a static block), and, as the configuration needs, ``'aoa_sensor'``,
         ``'dp_sensor'``, ``'controller'``, ``'actuator'``.
     """
+    plan = _check(model, sensors)
     U, r = _one(model, U)
     Bs, nq, nz = model.basis, model.nq, model.nz
     q, qd, qdd = _names(model), _names(model, "_dot"), _names(model, "_ddot")
@@ -180,59 +182,180 @@ def blocks(model, U, sensors=None) -> dict:
         outputs=load_names,
     )
 
-    if len(model.controllers) > 1:
-        raise ValueError(
-            "the block assembly takes one built-in controller; close several with "
-            "model.plant.ControlledModel or use the descriptor"
-        )
-    ctrl = model.controller
-    if sensors is not None:
-        for key, (name, e) in sensors.items():
-            if name.startswith("alpha_ctrl"):
-                out[key] = _aoa_block(model, U, e, name, key)
-            else:
-                out[key] = _dp_block(model, U, model.pressure_at(e), name, key)
-    if ctrl is not None:
-        sig = ctrl.signals
-        if "alpha_ctrl" in sig:
-            out["aoa_sensor"] = _aoa_block(model, U, ctrl.eps_ctrl, "alpha_ctrl", "aoa_sensor")
-        if "dp" in sig:
-            out["dp_sensor"] = _dp_block(model, U, model.pressure, "dp", "dp_sensor")
+    for key, blk in _sensor_blocks(model, U, plan, sensors).items():
+        out[key] = blk
+    ctrls = model.controllers
+    if len(ctrls) == 1:
+        ctrl = ctrls[0]
         g = ctrl.gains(model, np.array([U]))
         w = ctrl.weights(model.nf)
         out["controller"] = ct.ss(
             [],
             [],
             [],
-            w[:, None] * np.array([[g[s][0] for s in sig]]),
+            w[:, None] * np.array([[g[s][0] for s in ctrl.signals]]),
             name="controller",
-            inputs=list(sig),
+            inputs=[_sensor_name(ctrl, s, plan) for s in ctrl.signals],
+            outputs=vector_names("beta_set", model.nf),
+        )
+    elif ctrls:
+        # One block per controller, its share of beta_set on the modes it drives, and a
+        # summing junction into each mode's command (docs/theory.md §8.1, §12).
+        shares, rows = [], []
+        for k, ctrl in enumerate(ctrls, 1):
+            g = ctrl.gains(model, np.array([U]))
+            w = ctrl.weights(model.nf)
+            modes = np.flatnonzero(w)
+            names = [_share_name(k, j, model.nf) for j in modes]
+            out[f"controller{k}"] = ct.ss(
+                [],
+                [],
+                [],
+                w[modes, None] * np.array([[g[s][0] for s in ctrl.signals]]),
+                name=f"controller{k}",
+                inputs=[_sensor_name(ctrl, s, plan) for s in ctrl.signals],
+                outputs=names,
+            )
+            shares += names
+            rows += list(modes)
+        S = np.zeros((model.nf, len(shares)))
+        S[rows, np.arange(len(shares))] = 1.0
+        out["beta_set_sum"] = ct.ss(
+            [],
+            [],
+            [],
+            S,
+            name="beta_set_sum",
+            inputs=shares,
             outputs=vector_names("beta_set", model.nf),
         )
     if flap_in:
-        out["actuator"] = _actuator(model, with_set=ctrl is not None)
+        out["actuator"] = _actuator(model, with_set=bool(ctrls))
     return out
 
 
-def _actuator(model, with_set):
+def _share_name(k, j, nf):
+    """Controller ``k``'s (1-based) share of ``β_set,j``: ``beta_set_c1``, ``beta_set_c1[j]``."""
+    return f"beta_set_c{k}" if nf == 1 else f"beta_set_c{k}[{j}]"
+
+
+def _sensor_plan(model):
+    """``{(kind, ε): (block name, signal name)}`` of the controllers' sensors.
+
+    One point of a kind keeps the one-controller names (``aoa_sensor``/``alpha_ctrl``,
+    ``dp_sensor``/``dp``); several points are ``aoa_sensor@<ε>``/``alpha_ctrl@<ε>`` and
+    ``dp_sensor@<ε>``/``dp@<ε>``, the names of the plant's outputs at those points
+    (:func:`aeroservo.model.signals.point_name`).
+    """
+    plan = {}
+    for kind, signal, field, key in (
+        ("aoa", "alpha_ctrl", "eps_ctrl", "aoa_sensor"),
+        ("dp", "dp", "eps_p", "dp_sensor"),
+    ):
+        pts = []
+        for c in model.controllers:
+            if signal in c.signals and float(getattr(c, field)) not in pts:
+                pts.append(float(getattr(c, field)))
+        if len(pts) == 1:
+            plan[(kind, pts[0])] = (key, signal)
+            continue
+        for e in pts:
+            name = point_name(signal, e)
+            plan[(kind, e)] = (sysname(point_name(key, e)), name)
+    return plan
+
+
+def _sensor_name(ctrl, signal, plan):
+    """The block signal a controller reads for one of its :attr:`Controller.signals`."""
+    if signal == "alpha_ctrl":
+        return plan[("aoa", float(ctrl.eps_ctrl))][1]
+    if signal == "dp":
+        return plan[("dp", float(ctrl.eps_p))][1]
+    return signal
+
+
+def _sensor_blocks(model, U, plan, sensors):
+    """The user's ``sensors`` blocks, then one block per controller sensor point."""
+    out = {}
+    for key, (name, e) in (sensors or {}).items():
+        if name.startswith("alpha_ctrl"):
+            out[key] = _aoa_block(model, U, e, name, key)
+        else:
+            out[key] = _dp_block(model, U, model.pressure_at(e), name, key)
+    for (kind, e), (key, name) in plan.items():
+        if kind == "aoa":
+            out[key] = _aoa_block(model, U, e, name, key)
+        else:
+            pc = model.pressure if len(model.controllers) == 1 else model.pressure_at(e)
+            out[key] = _dp_block(model, U, pc, name, key)
+    return out
+
+
+def _check(model, sensors):
+    """Everything the block assembly cannot build, as a ``ValueError`` before any work."""
+    if not isinstance(model, Model):
+        raise TypeError(
+            f"the block assembly takes a Model, got {type(model).__name__}; a ControlledModel "
+            "has its own closed_loop"
+        )
+    known = {"alpha_ctrl", "dp", *model._sensor_columns}
+    for c in model.controllers:
+        bad = [s for s in c.signals if s not in known]
+        if bad:
+            raise ValueError(
+                f"controller {c!r} reads {bad}: the block assembly has a block for "
+                f"{sorted(known)} only"
+            )
+        for signal, field in (("alpha_ctrl", "eps_ctrl"), ("dp", "eps_p")):
+            if signal in c.signals and not hasattr(c, field):
+                raise ValueError(
+                    f"controller {c!r} reads {signal!r} but has no sensor point {field!r}"
+                )
+    plan = _sensor_plan(model)
+    names = [n for _, n in plan.values()]
+    if len(set(names)) < len(names):
+        pts = sorted(e for e, _ in plan)
+        raise ValueError(
+            f"the controllers' sensor points {pts} give the same signal name twice "
+            f"({names}): points closer than the 6 digits of the name cannot be told apart"
+        )
+    if sensors:
+        taken = set(plan.values())
+        clash = [
+            (k, n) for k, (n, _) in sensors.items() if k in {b for b, _ in taken} or n in names
+        ]
+        if clash:
+            raise ValueError(
+                f"sensors {clash} reuse a block or signal name of the controllers' sensors "
+                f"({sorted(taken)})"
+            )
+    return plan
+
+
+def _actuator(model, with_set, modes=None):
     """``β̇_ctrl,j = λ_j (β_ctrl,j - β_set,j - β_off,j)``, or ``β_ctrl,j = β_set,j + β_off,j``
-    for ``t½_j = 0``, one channel per flap mode."""
+    for ``t½_j = 0``, one channel per flap mode (``modes``: these channels only)."""
     nf = model.nf
-    ins = (vector_names("beta_set", nf) if with_set else []) + vector_names("beta_off", nf)
-    I = np.eye(nf)
+    modes = list(range(nf)) if modes is None else list(modes)
+    n = len(modes)
+    sets = [vector_names("beta_set", nf)[j] for j in modes]
+    offs = [vector_names("beta_off", nf)[j] for j in modes]
+    ins = (sets if with_set else []) + offs
+    I = np.eye(n)
     d = np.hstack([I, I]) if with_set else I
-    lags = model.lag_flaps
-    outs = vector_names("beta_ctrl", nf)
+    lags = [m for m, j in enumerate(modes) if j in model.lag_flaps]
+    outs = [vector_names("beta_ctrl", nf)[j] for j in modes]
     if not lags:
         return ct.ss([], [], [], d, name="actuator", inputs=ins, outputs=outs)
-    lam = np.array([lag_rate(model.t_halves[j]) for j in lags])
+    lam = np.array([lag_rate(model.t_halves[modes[m]]) for m in lags])
     A = np.diag(lam)
-    B = -lam[:, None] * d[list(lags)]
-    C = np.zeros((nf, len(lags)))
-    C[list(lags), np.arange(len(lags))] = 1.0
+    B = -lam[:, None] * d[lags]
+    C = np.zeros((n, len(lags)))
+    C[lags, np.arange(len(lags))] = 1.0
     D = d.copy()
-    D[list(lags)] = 0.0
-    states = [n for j, n in enumerate(model.state_names[-len(lags) :])]
+    D[lags] = 0.0
+    states = model.state_names[-len(model.lag_flaps) :]
+    states = [states[model.lag_flaps.index(modes[m])] for m in lags]
     return ct.ss(A, B, C, D, name="actuator", inputs=ins, outputs=outs, states=states)
 
 
@@ -243,30 +366,43 @@ def _outputs(model, blks):
     names += [
         n
         for key, blk in blks.items()
-        if key.endswith("_sensor") or key.startswith("sensor ")
+        if key.startswith(("aoa_sensor", "dp_sensor", "sensor "))
         for n in blk.output_labels
     ]
-    if "controller" in blks:
-        names += blks["controller"].output_labels
+    for key in ("controller", "beta_set_sum"):
+        if key in blks:
+            names += blks[key].output_labels
     if "actuator" in blks:
         names += blks["actuator"].output_labels
     return names
 
 
+def _loop_modes(model):
+    """The zero-lag modes driven by a pressure sensor: the algebraic loops
+    ``β_ctrl,j -> q̈ -> Δp -> β_set,j`` (docs/theory.md §4.5, §8.1)."""
+    J = set()
+    for c in model.controllers:
+        if "dp" in c.signals:
+            J.update(int(j) for j in np.flatnonzero(c.weights(model.nf)))
+    return [j for j in range(model.nf) if j in J and j not in model.lag_flaps]
+
+
 def closed_loop(model, U) -> ct.StateSpace:
     """The closed loop at flow speed ``U`` [m/s], joined with ``control.interconnect``.
 
-    Inputs ``beta_off`` (actuator command offset, flap units; absent for the rigid
-    airfoil) and ``w_g`` (uniform vertical gust, m/s).  Outputs: displacements,
-    velocities and accelerations of every DOF, the loads ``L, M, GF`` (N/m, N, N per
-    unit span), ``w34`` and ``w_eff`` (m/s), the controller's sensor signal
-    (``alpha_ctrl`` in rad, ``dp`` in Pa), ``beta_set`` and ``beta_ctrl``.  States are in
-    the order of :meth:`Model.state_names`.
+    Inputs ``beta_off`` (actuator command offset, flap units, ``beta_off[j]`` per mode;
+    absent for the rigid airfoil) and ``w_g`` (uniform vertical gust, m/s).  Outputs:
+    displacements, velocities and accelerations of every DOF, the loads ``L, M, GF``
+    (N/m, N, N per unit span), ``w34`` and ``w_eff`` (m/s), the controllers' sensor
+    signals (``alpha_ctrl`` in rad, ``dp`` in Pa; ``alpha_ctrl@<ε>``, ``dp@<ε>`` for
+    several points), ``beta_set`` and ``beta_ctrl``.  States are in the order of
+    :meth:`Model.state_names`.  A zero-lag mode driven by a pressure sensor is an
+    algebraic loop, closed exactly (docs/theory.md §8.1).
 
     Parameters
     ----------
     model : Model
-        The section model, with or without flap and controller.
+        The section model, with or without flap modes and controllers.
     U : float
         Flow speed U0 [m/s].
 
@@ -278,13 +414,16 @@ def closed_loop(model, U) -> ct.StateSpace:
     Raises
     ------
     SingularLoopError
-        For the zero-lag pressure loop at the speed where it is singular.
+        For the zero-lag pressure loop at a speed where it is singular.
+    ValueError
+        For a model the blocks cannot express (see :func:`blocks`).
     """
     blks = blocks(model, U)
+    U = float(np.asarray(U, dtype=float).reshape(-1)[0])
     outs = _outputs(model, blks)
     inputs = [n for n in model.input_names if model.flap is not None or n != "beta_off"]
-    loop = "dp" in getattr(model.controller, "signals", ()) and not model.has_lag
-    if not loop:
+    J = _loop_modes(model)
+    if not J:
         return ct.interconnect(
             list(blks.values()),
             inplist=inputs,
@@ -294,35 +433,56 @@ def closed_loop(model, U) -> ct.StateSpace:
             name=sysname(model.label),
             states=list(model.state_names),
         )
-    # Zero-lag pressure loop: interconnect with the actuator open, then close it exactly.
+    # Zero-lag pressure loops: interconnect with the actuator channels J open (inputs
+    # beta_ctrl[j]), then close beta_ctrl_J = beta_set_J + beta_off_J exactly.
+    nf = model.nf
+    set_n, ctrl_n = vector_names("beta_set", nf), vector_names("beta_ctrl", nf)
+    off_n = vector_names("beta_off", nf)
+    rest = [j for j in range(nf) if j not in J]
     open_blocks = [b for k, b in blks.items() if k != "actuator"]
-    open_outs = [o for o in outs if o != "beta_ctrl"]
+    if rest:
+        open_blocks.append(_actuator(model, with_set=True, modes=rest))
+    open_in = [ctrl_n[j] for j in J] + [off_n[j] for j in rest] + ["w_g"]
+    open_outs = [o for o in outs if o not in {ctrl_n[j] for j in J}]
     sys = ct.interconnect(
         open_blocks,
-        inplist=["beta_ctrl", "w_g"],
+        inplist=open_in,
         outlist=open_outs,
-        inputs=["beta_ctrl", "w_g"],
+        inputs=open_in,
         outputs=open_outs,
     )
-    K = np.zeros((2, len(open_outs)))
-    K[0, open_outs.index("beta_set")] = 1.0
-    d = sys.D[open_outs.index("beta_set"), 0]
-    if abs(1.0 - d) < 1e-12:
+    nJ = len(J)
+    i_set = [open_outs.index(set_n[j]) for j in J]
+    K = np.zeros((len(open_in), len(open_outs)))
+    K[np.arange(nJ), i_set] = 1.0
+    loop = np.eye(nJ) - sys.D[np.ix_(i_set, range(nJ))]
+    if np.linalg.svd(loop, compute_uv=False).min() < 1e-12:
         raise SingularLoopError(
             f"the zero-lag pressure loop is singular at U0={U} m/s (1 - dβ_set/dβ_ctrl = 0); "
             "one eigenvalue is at infinity here"
         )
-    cl = ct.feedback(sys, K, sign=1)  # β_ctrl = β_off + β_set, exactly
-    i_set = open_outs.index("beta_set")
-    C = np.vstack([cl.C, cl.C[i_set]])
-    D = np.vstack([cl.D, cl.D[i_set] + np.array([1.0, 0.0])])
+    cl = ct.feedback(sys, K, sign=1)  # β_ctrl_J = β_off_J + β_set_J, exactly
+    # The open inputs beta_ctrl[j], j in J, are now beta_off[j]; beta_ctrl_J an output.
+    names_in = [off_n[j] for j in J] + open_in[nJ:]
+    cols = [names_in.index(n) for n in inputs]
+    C, D = list(cl.C), list(cl.D)
+    by_name = dict(zip(open_outs, range(len(open_outs))))
+    rows_C, rows_D = [], []
+    for o in outs:
+        if o in by_name:
+            rows_C.append(C[by_name[o]])
+            rows_D.append(D[by_name[o]])
+        else:
+            m = J.index(ctrl_n.index(o))
+            rows_C.append(C[i_set[m]])
+            rows_D.append(D[i_set[m]] + np.eye(len(open_in))[m])
     return ct.ss(
         cl.A,
-        cl.B,
-        C,
-        D,
+        cl.B[:, cols],
+        np.array(rows_C),
+        np.array(rows_D)[:, cols],
         inputs=inputs,
-        outputs=open_outs + ["beta_ctrl"],
+        outputs=outs,
         states=list(model.state_names),
         name=sysname(model.label),
     )
