@@ -6,7 +6,11 @@ Independent checks:
 * the descriptor form (hand-assembled E, A) has the eigenvalues of the closed loop
   that ``control.interconnect`` builds from the named blocks, for every configuration;
 * the static control reversal speed (closed form, docs/theory.md §5) is where the
-  interconnected closed loop's DC gain from flap command to lift vanishes.
+  interconnected closed loop's DC gain from flap command to lift vanishes;
+* with several flap modes and several controllers (docs/theory.md §8.1, §12) the block
+  assembly's eigenvalues equal the descriptor's and the pencil's, and the crossing speeds of
+  ``stability`` are where a brute-force scan of the blocks' eigenvalues changes its count of
+  unstable ones.
 """
 
 import math
@@ -197,3 +201,237 @@ def test_model_rejects_bad_input():
     with pytest.raises(ValueError, match="A_alpha"):
         AngleOfAttack(float("nan"), -2.0)
     assert Model(s2, f2, indicial=JONES).n_states == 8
+
+
+# ---------------------------------------------------------------- several controllers, modes
+# docs/theory.md §8.1, §12: each built-in controller its own block, their shares summed into
+# each mode's command, per-mode actuator lags; the eigenvalues of the interconnected closed
+# loop against those of the descriptor and of the Laurent pencil (two formulations).
+
+
+def _two_modes():
+    from aeroservo.model.section import Flaps
+    from aeroservo.model.shapes import PolynomialShape, cubic_flap
+
+    sec, _ = reference_section()
+    shapes = (cubic_flap(0.7), PolynomialShape(0.9, (0.0, 0.0, -0.3)))
+    return Model(
+        sec, Flaps.from_mass_distribution(shapes, sec.b, (300.0, 600.0), lambda e: 3.0 + 0 * e)
+    )
+
+
+def _three_modes():
+    from aeroservo.model.section import Flaps
+    from aeroservo.model.shapes import FunctionShape, PolynomialShape, cubic_flap
+
+    sec, _ = reference_section()
+    shapes = (
+        cubic_flap(0.6),
+        PolynomialShape(0.85, (0.0, 0.0, -0.3)),
+        FunctionShape(0.7, lambda e: -(np.sin(np.pi * (e - 0.7)) ** 2), unit="user"),
+    )
+    rho = lambda e: 2.0 + 0.5 * np.asarray(e)
+    return Model(sec, Flaps.from_mass_distribution(shapes, sec.b, (300.0, 500.0, 700.0), rho, 0.01))
+
+
+MIMO = {
+    "2 modes, heave + dp": (
+        _two_modes,
+        (HeavePD(-2.0, -0.4, flap=0), PressureDifference(0.4, -0.5, flap=1)),
+    ),
+    "2 modes, aoa + dp on both": (
+        _two_modes,
+        (AngleOfAttack(0.5, -2.0, flap=0), PressureDifference(0.3, 0.3, flap=(0.5, 1.0))),
+    ),
+    "2 modes, three controllers": (
+        _two_modes,
+        (
+            HeavePD(-2.0, -0.4, flap=1),
+            AngleOfAttack(0.4, -1.5, flap=0),
+            PressureDifference(0.3, -0.4, flap=(1.0, -0.5)),
+        ),
+    ),
+    "3 modes, three controllers": (
+        _three_modes,
+        (
+            HeavePD(-3.0, -0.5, flap=0),
+            AngleOfAttack(0.4, -2.0, flap=(0.0, 1.0, 0.5)),
+            PressureDifference(0.3, -0.3, flap=2),
+        ),
+    ),
+    "3 modes, two dp points": (
+        _three_modes,
+        (
+            PressureDifference(0.3, -0.6, flap=0),
+            PressureDifference(0.2, 0.2, flap=(0.0, 1.0, -1.0)),
+        ),
+    ),
+}
+
+
+def _lags(nf, kind):
+    if kind == "lag":
+        return (0.01,) * nf
+    if kind == "zero":
+        return (0.0,) * nf
+    if kind == "mixed":  # lag on the even modes
+        return tuple(0.0 if j % 2 else 0.004 * (j + 1) for j in range(nf))
+    return tuple(0.006 if j % 2 else 0.0 for j in range(nf))  # lag on the odd modes
+
+
+def _mimo(name, kind):
+    make, ctrls = MIMO[name]
+    base = make()
+    return base.replace(controller=ctrls, t_half=_lags(base.nf, kind))
+
+
+def _matched(a, b):
+    """Largest distance of two optimally paired eigenvalue sets over ``max(|λ|, 1 rad/s)``."""
+    r, c = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
+    return np.max(np.abs(a[r] - b[c]) / np.maximum(np.abs(b[c]), 1.0))
+
+
+@pytest.mark.parametrize("kind", ["lag", "zero", "mixed", "mixed odd"])
+@pytest.mark.parametrize("name", list(MIMO))
+def test_several_controllers_blocks_match_descriptor_and_pencil(name, kind):
+    m = _mimo(name, kind)
+    for U in (10.0, 45.0, 90.0, 160.0):
+        cl = closed_loop(m, U)
+        assert cl.nstates == m.n_states
+        assert cl.state_labels == list(m.state_names)
+        assert cl.input_labels == list(m.input_names)
+        lam = np.linalg.eigvals(cl.A)
+        E, A, _ = m.descriptor([U])
+        assert _matched(np.linalg.eigvals(np.linalg.solve(E[0], A[0])), lam) < 1e-9
+        Ep, Ap, _ = m.pencil(np.array([U]))
+        assert _matched(np.linalg.eigvals(np.linalg.solve(Ep[0], Ap[0])), lam) < 1e-9
+
+
+def test_several_controllers_block_and_signal_names():
+    m = _mimo("3 modes, two dp points", "mixed")
+    blks = blocks(m, 60.0)
+    assert list(blks) == [
+        "kinematics",
+        "structure",
+        "aerodynamics",
+        "loads",
+        "dp_sensor@-0_6",
+        "dp_sensor@0_2",
+        "controller1",
+        "controller2",
+        "beta_set_sum",
+        "actuator",
+    ]
+    # each controller outputs its share on the modes of its flap field only
+    assert blks["controller1"].input_labels == ["dp@-0_6"]
+    assert blks["controller1"].output_labels == ["beta_set_c1[0]"]
+    assert blks["controller2"].output_labels == ["beta_set_c2[1]", "beta_set_c2[2]"]
+    S = blks["beta_set_sum"]
+    assert S.output_labels == ["beta_set[0]", "beta_set[1]", "beta_set[2]"]
+    assert np.array_equal(S.D, [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    cl = closed_loop(m, 60.0)
+    for s in ("dp@-0_6", "dp@0_2", "beta_set[2]", "beta_ctrl[0]", "beta_ctrl[2]", "GF3"):
+        assert s in cl.output_labels
+    # one point of a kind keeps the one-controller names
+    m2 = _mimo("2 modes, three controllers", "lag")
+    assert {"aoa_sensor", "dp_sensor"} <= set(blocks(m2, 60.0))
+    assert {"alpha_ctrl", "dp", "beta_set[1]"} <= set(closed_loop(m2, 60.0).output_labels)
+
+
+def test_several_controllers_closed_loop_outputs_and_steady_state():
+    # The exactly closed zero-lag channel outputs beta_ctrl = beta_set + beta_off (T.46),
+    # (T.48); the DC gains from beta_off and w_g are the descriptor's steady state
+    # 0 = A x + B u.
+    m = _mimo("2 modes, three controllers", "mixed")
+    assert m.lag_flaps == (0,)
+    U = 70.0
+    cl = closed_loop(m, U)
+    i = cl.output_labels.index
+    C = cl.C[i("beta_ctrl[1]")] - cl.C[i("beta_set[1]")]
+    D = cl.D[i("beta_ctrl[1]")] - cl.D[i("beta_set[1]")]
+    assert np.abs(C).max() < 1e-12 * np.abs(cl.C).max()
+    assert np.allclose(D, [0.0, 1.0, 0.0], rtol=0.0, atol=1e-12)
+    _, A, B = m.descriptor([U])
+    x = np.linalg.solve(A[0], -B[0])
+    g = ct.dcgain(cl)
+    for name in ("y", "alpha", "beta1", "beta2"):
+        k = list(m.state_names).index(name)
+        assert np.allclose(g[i(name)], x[k], rtol=1e-8, atol=1e-12 * np.abs(x).max())
+
+
+def test_plant_with_several_controller_blocks_gives_closed_loop():
+    # The controller blocks and the summing junction read the plant's sensor outputs at the
+    # same points (alpha_ctrl@ε, dp@ε): closing them around the plant gives the model.
+    m = _mimo("3 modes, two dp points", "lag")
+    U = 80.0
+    blks = blocks(m, U)
+    P = plant(m, U, eps_p=[-0.6, 0.2])
+    parts = [P, blks["controller1"], blks["controller2"], blks["beta_set_sum"]]
+    ins = ["beta_off[0]", "beta_off[1]", "beta_off[2]", "w_g"]
+    cl = ct.interconnect(parts, inplist=ins, outlist=["L"], check_unused=False)
+    assert _matched(np.linalg.eigvals(cl.A), eigenvalues(m, U)[0]) < 1e-9
+
+
+def test_several_controllers_crossings_match_a_brute_force_scan_of_the_blocks():
+    # aeroservo.stability (pencil, continuation) against the number of eigenvalues of the
+    # interconnected closed loop with Re λ > 0: every change bracketed on a 2 m/s grid and
+    # bisected to 1e-6 m/s.  A zero-lag mode driven by the pressure sensor is in the loop.
+    from aeroservo.analysis.stability import stability
+
+    m = _mimo("2 modes, three controllers", "mixed")
+    assert m.lag_flaps == (0,)
+
+    def unstable(U):
+        return int(np.sum(np.linalg.eigvals(closed_loop(m, U).A).real > 0))
+
+    grid = np.arange(10.0, 190.5, 2.0)
+    counts = [unstable(U) for U in grid]
+    scan = []
+    for a, c, na, nc in zip(grid[:-1], grid[1:], counts[:-1], counts[1:]):
+        if na == nc:
+            continue
+        while c - a > 1e-6:
+            mid = 0.5 * (a + c)
+            if unstable(mid) == na:
+                a = mid
+            else:
+                c = mid
+        scan.append((0.5 * (a + c), nc - na))
+    res = stability(m, (10.0, 190.0), 100)
+    found = [(c.U, c.kind, c.direction) for c in res.crossings]
+    assert len(scan) == len(found) >= 3
+    assert scan[0][1] > 0  # the first onset: max Re λ changes sign
+    for (Us, jump), (Uc, kind, direction) in zip(scan, found):
+        assert abs(Us - Uc) < 2e-6
+        assert jump == (2 if kind == "flutter" else 1) * direction
+
+
+def test_block_assembly_rejects_what_it_cannot_build():
+    from dataclasses import dataclass
+
+    from aeroservo.model.controllers import Controller
+    from aeroservo.model.plant import ControlledModel
+
+    base = _two_modes()
+
+    @dataclass(frozen=True)
+    class Accel(Controller):
+        flap: int = 0
+        signals = ("y_ddot",)
+
+        def gains(self, model, U):
+            return {"y_ddot": np.ones(np.shape(U))}
+
+    with pytest.raises(ValueError, match="y_ddot"):
+        blocks(base.replace(controller=(HeavePD(1.0, 0.0), Accel(flap=1))), 50.0)
+    # two sensor points the signal names (6 digits) cannot tell apart
+    twins = (AngleOfAttack(0.3, -2.0, flap=0), AngleOfAttack(0.3, -2.0000001, flap=1))
+    with pytest.raises(ValueError, match="same signal name"):
+        closed_loop(base.replace(controller=twins), 50.0)
+    # a user sensor reusing a controller sensor's signal
+    m = base.replace(controller=(HeavePD(1.0, 0.0), PressureDifference(0.3, -0.5, flap=1)))
+    with pytest.raises(ValueError, match="reuse"):
+        blocks(m, 50.0, {"sensor dp": ("dp", 0.3)})
+    K = ct.ss([], [], [], [[-500.0, -25.0]], inputs=["y", "y_dot"], outputs=["beta_set"])
+    with pytest.raises(TypeError, match="ControlledModel"):
+        closed_loop(ControlledModel(reference_model("flap"), K), 50.0)
