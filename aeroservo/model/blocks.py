@@ -17,6 +17,12 @@ controller     the sensor signal(s)                    beta_set
 actuator       beta_set, beta_off                      beta_ctrl
 ============== ======================================= ==============================
 
+With several controllers, ``controller1, controller2, ..`` output their shares
+``beta_set_c<k>[j]`` on the modes ``j`` of their ``flap`` field and the summing junction
+``beta_set_sum`` adds them into ``beta_set[j]``; several sensor points of one kind are the
+blocks ``aoa_sensor@<ε>``, ``dp_sensor@<ε>`` with the outputs ``alpha_ctrl@<ε>``,
+``dp@<ε>`` (the plant's names, :func:`aeroservo.model.signals.point_name`).
+
 The algebraic loop of the acceleration-dependent loads is avoided exactly: the apparent
 mass (the ``q̈`` terms of ``L, M, GF``) is moved to the left-hand side of the structure
 block (Newton's law, static: accelerations from loads and motion), whose mass matrix is
@@ -24,9 +30,10 @@ block (Newton's law, static: accelerations from loads and motion), whose mass ma
 (everything but the ``q̈`` terms); the ``loads`` block adds the apparent-mass terms back
 for the user.  The integrators sit in their own ``kinematics`` block, so that every
 feedthrough path visits each block once (``interconnect`` resolves feedthrough by
-iterating once per block).  The remaining loop — the pressure sensor with a
-zero-lag actuator (``Δp`` depends on ``q̈``, ``q̈`` on ``β_ctrl = β_set``) — is closed
-exactly with ``control.feedback`` around a static unit gain, never with a fast pole.
+iterating once per block).  The remaining loops — a pressure sensor driving a mode with a
+zero-lag actuator (``Δp`` depends on ``q̈``, ``q̈`` on ``β_ctrl,j = β_set,j``) — are
+closed exactly with ``control.feedback`` around a static unit gain on those modes, never
+with a fast pole (docs/theory.md §4.5, §8.1).
 """
 
 from __future__ import annotations
@@ -97,7 +104,7 @@ def blocks(model, U, sensors=None) -> dict:
     Parameters
     ----------
     model : Model
-        The section model.
+        The section model: any flap modes, lags and built-in controllers.
     U : float
         Flow speed U0 [m/s].
     sensors : dict, optional
@@ -107,9 +114,20 @@ def blocks(model, U, sensors=None) -> dict:
     Returns
     -------
     dict
-        ``'structure'``, ``'aerodynamics'`` (absent with quasi-steady aerodynamics it is
-        still a static block), and, as the configuration needs, ``'aoa_sensor'``,
-        ``'dp_sensor'``, ``'controller'``, ``'actuator'``.
+        ``'kinematics'``, ``'structure'``, ``'aerodynamics'`` (a static block with
+        quasi-steady aerodynamics), ``'loads'`` and, as the configuration needs, the
+        sensor blocks, ``'controller'`` (one controller) or ``'controller1'``, ..,
+        ``'beta_set_sum'`` (several), ``'actuator'``.
+
+    Raises
+    ------
+    TypeError
+        For anything but a :class:`~aeroservo.model.descriptor.Model` (a
+        ``ControlledModel`` has its own ``closed_loop``).
+    ValueError
+        Before any work, for a controller reading a signal no block outputs (only
+        ``alpha_ctrl``, ``dp`` and the displacements and velocities are), two sensor points
+        whose signal names coincide, or ``sensors`` reusing a controller sensor's name.
     """
     plan = _check(model, sensors)
     U, r = _one(model, U)
@@ -292,7 +310,8 @@ def _sensor_blocks(model, U, plan, sensors):
 
 
 def _check(model, sensors):
-    """Everything the block assembly cannot build, as a ``ValueError`` before any work."""
+    """Everything the block assembly cannot build, as a ``TypeError`` or ``ValueError``
+    before any work; returns :func:`_sensor_plan`."""
     if not isinstance(model, Model):
         raise TypeError(
             f"the block assembly takes a Model, got {type(model).__name__}; a ControlledModel "
@@ -415,7 +434,7 @@ def closed_loop(model, U) -> ct.StateSpace:
     ------
     SingularLoopError
         For the zero-lag pressure loop at a speed where it is singular.
-    ValueError
+    TypeError, ValueError
         For a model the blocks cannot express (see :func:`blocks`).
     """
     blks = blocks(model, U)
@@ -457,8 +476,9 @@ def closed_loop(model, U) -> ct.StateSpace:
     K[np.arange(nJ), i_set] = 1.0
     loop = np.eye(nJ) - sys.D[np.ix_(i_set, range(nJ))]
     if np.linalg.svd(loop, compute_uv=False).min() < 1e-12:
+        what = "1 - dβ_set/dβ_ctrl = 0" if nJ == 1 else f"I - dβ_set/dβ_ctrl singular, modes {J}"
         raise SingularLoopError(
-            f"the zero-lag pressure loop is singular at U0={U} m/s (1 - dβ_set/dβ_ctrl = 0); "
+            f"the zero-lag pressure loop is singular at U0={U} m/s ({what}); "
             "one eigenvalue is at infinity here"
         )
     cl = ct.feedback(sys, K, sign=1)  # β_ctrl_J = β_off_J + β_set_J, exactly
