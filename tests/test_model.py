@@ -426,7 +426,7 @@ def test_block_assembly_rejects_what_it_cannot_build():
         blocks(base.replace(controller=(HeavePD(1.0, 0.0), Accel(flap=1))), 50.0)
     # two sensor points the signal names (6 digits) cannot tell apart
     twins = (AngleOfAttack(0.3, -2.0, flap=0), AngleOfAttack(0.3, -2.0000001, flap=1))
-    with pytest.raises(ValueError, match="same signal name"):
+    with pytest.raises(ValueError, match="one signal name"):
         closed_loop(base.replace(controller=twins), 50.0)
     # a user sensor reusing a controller sensor's signal
     m = base.replace(controller=(HeavePD(1.0, 0.0), PressureDifference(0.3, -0.5, flap=1)))

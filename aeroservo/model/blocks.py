@@ -279,7 +279,7 @@ def _sensor_plan(model):
             continue
         for e in pts:
             name = point_name(signal, e)
-            plan[(kind, e)] = (sysname(point_name(key, e)), name)
+            plan[(kind, e)] = (point_name(key, e), name)
     return plan
 
 
@@ -332,11 +332,12 @@ def _check(model, sensors):
                 )
     plan = _sensor_plan(model)
     names = [n for _, n in plan.values()]
-    if len(set(names)) < len(names):
-        pts = sorted(e for e, _ in plan)
+    twins = [(e, n) for (_, e), (_, n) in plan.items() if names.count(n) > 1]
+    if twins:
         raise ValueError(
-            f"the controllers' sensor points {pts} give the same signal name twice "
-            f"({names}): points closer than the 6 digits of the name cannot be told apart"
+            f"the controllers' sensor points and signal names {twins} give one signal name "
+            "to several points: points closer than the 6 digits of the name cannot be told "
+            "apart"
         )
     if sensors:
         taken = set(plan.values())
