@@ -235,6 +235,10 @@ def _three_modes():
 
 
 MIMO = {
+    "1 mode, three controllers": (
+        lambda: reference_model("flap"),
+        (HeavePD(-300.0, -20.0), AngleOfAttack(0.3, -2.0), PressureDifference(0.2, -0.5)),
+    ),
     "2 modes, heave + dp": (
         _two_modes,
         (HeavePD(-2.0, -0.4, flap=0), PressureDifference(0.4, -0.5, flap=1)),
@@ -336,6 +340,11 @@ def test_several_controllers_block_and_signal_names():
     m2 = _mimo("2 modes, three controllers", "lag")
     assert {"aoa_sensor", "dp_sensor"} <= set(blocks(m2, 60.0))
     assert {"alpha_ctrl", "dp", "beta_set[1]"} <= set(closed_loop(m2, 60.0).output_labels)
+    # one flap mode: scalar shares summed into beta_set
+    b1 = blocks(_mimo("1 mode, three controllers", "lag"), 60.0)
+    assert b1["controller2"].output_labels == ["beta_set_c2"]
+    assert b1["beta_set_sum"].input_labels == ["beta_set_c1", "beta_set_c2", "beta_set_c3"]
+    assert b1["beta_set_sum"].output_labels == ["beta_set"]
 
 
 def test_several_controllers_closed_loop_outputs_and_steady_state():
@@ -357,6 +366,20 @@ def test_several_controllers_closed_loop_outputs_and_steady_state():
     for name in ("y", "alpha", "beta1", "beta2"):
         k = list(m.state_names).index(name)
         assert np.allclose(g[i(name)], x[k], rtol=1e-8, atol=1e-12 * np.abs(x).max())
+
+
+def test_several_zero_lag_pressure_loops_singular_speed():
+    # Three zero-lag modes, two pressure controllers: the loops of every mode are closed at
+    # once, singular where det E = 0 (the stability sweep's singular event).
+    from aeroservo.analysis.stability import stability
+
+    m = _mimo("3 modes, two dp points", "zero")
+    sing = [c for c in stability(m, (5.0, 250.0), 150).crossings if c.kind == "singular"]
+    assert len(sing) == 1
+    with pytest.raises(SingularLoopError, match="singular"):
+        closed_loop(m, sing[0].U)
+    cl = closed_loop(m, 1.01 * sing[0].U)
+    assert cl.nstates == m.n_states
 
 
 def test_plant_with_several_controller_blocks_gives_closed_loop():
