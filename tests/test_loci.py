@@ -157,3 +157,12 @@ def test_gain_locus_is_the_continuation_engine():
     rl = loci.root_locus(reference_model("heave"), 60.0)
     d = json.loads(rl.to_json())
     assert d["critical_gain"] == pytest.approx(rl.critical_gain)
+
+
+def test_root_locus_of_several_loops_is_refused():
+    from aeroservo.model.sectionfile import example_path, load_case
+
+    model = load_case(example_path("two_flap_modes")).model  # two modes, two controllers
+    for call in (lambda: loci.root_locus(model, 60.0), lambda: loci.loop_transfer(model, 60.0)):
+        with pytest.raises(ValueError, match="one controller, one flap mode"):
+            call()

@@ -280,3 +280,42 @@ def test_one_tolerance_convention_and_json():
     assert d["points"][0]["crossings"][0]["kind"] == "flutter"
     p = res.points[0]
     assert p.upper_limit == stability(reference_model("flap"), (1.0, 300.0), 10).upper_limit
+
+
+def test_set_parameter_on_one_of_several_modes_controllers_and_lags():
+    import dataclasses
+
+    from aeroservo.model.descriptor import Model
+    from aeroservo.model.sectionfile import example_path, load_case, model_parameter
+
+    m = load_case(example_path("two_flap_modes")).model
+    f0, f1 = m.flap.modes
+    c0, c1 = m.controller
+    # each against the model built directly with the new value
+    direct = Model(
+        m.section,
+        dataclasses.replace(m.flap, modes=(f0, dataclasses.replace(f1, omega_fl=400.0))),
+        m.indicial,
+        m.controller,
+        m.t_half,
+        m.acceleration_terms,
+        m.name,
+    )
+    assert set_parameter(m, "flap.modes[1].omega_fl", 400.0) == direct
+    assert set_parameter(m, "controller[0].A_dp", 0.2).controller == (
+        dataclasses.replace(c0, A_dp=0.2),
+        c1,
+    )
+    assert set_parameter(m, "t_half[1]", 0.01).t_half == (m.t_half[0], 0.01)
+    assert set_parameter(m, "t_half[-1]", 0.01).t_half == (m.t_half[0], 0.01)
+    # the section file's keys of the k-th table
+    assert model_parameter("flap[1].f_fl_Hz") == ("flap.modes[1].omega_fl", 2 * math.pi)
+    assert model_parameter("controller[1].A_alpha") == ("controller[1].A_alpha", 1.0)
+    assert model_parameter("actuator.t_half_s[0]") == ("t_half[0]", 1.0)
+    for path, match in [
+        ("flap.modes[2].omega_fl", "tuple of 2, it has no element"),
+        ("section[0].b", "is Section, it has no element"),
+        ("flap.modes[x].omega_fl", "use name\\[index\\]"),
+    ]:
+        with pytest.raises(ValueError, match=match):
+            set_parameter(m, path, 1.0)

@@ -72,6 +72,14 @@ def _check_model(model):
             f"{getattr(model, 'label', model)!r} has no controller: a root locus "
             "over a controller gain needs one (e.g. reference_model('heave'))"
         )
+    nc = len(ctrl) if isinstance(ctrl, tuple) else 1
+    nf = getattr(model, "nf", 1)
+    if nc != 1 or nf != 1:
+        raise ValueError(
+            f"{getattr(model, 'label', model)!r} has {nc} controller(s) and {nf} flap "
+            "mode(s): a root locus is of one loop (one controller, one flap mode); "
+            "several loops are designed with aeroservo.model.plant (docs/theory.md §12)"
+        )
 
 
 def loop_transfer(model, U) -> ct.StateSpace:

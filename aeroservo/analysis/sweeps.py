@@ -28,6 +28,7 @@ import io
 import itertools
 import math
 import os
+import re
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -113,7 +114,9 @@ def set_parameter(obj, path, value):
     """A copy of the frozen dataclass ``obj`` with the field at ``path`` set to ``value``.
 
     ``path`` is a dotted chain of dataclass fields, e.g. ``'t_half'``, ``'flap.omega_fl'``,
-    ``'section.omega_alpha'``, ``'controller.A_dp'``; each level is rebuilt with
+    ``'section.omega_alpha'``, ``'controller.A_dp'``; an element of a tuple field is
+    ``name[i]``, e.g. ``'flap.modes[1].omega_fl'``, ``'controller[0].A_dp'``, ``'t_half[1]'``
+    (several flap modes or controllers).  Each level is rebuilt with
     :func:`dataclasses.replace`, so every dataclass validates its new value.
 
     Raises
@@ -144,17 +147,38 @@ def set_parameter(obj, path, value):
     head, _, rest = path.partition(".")
     if not dataclasses.is_dataclass(obj):
         raise ValueError(f"cannot set {path!r} on {type(obj).__name__} (not a dataclass)")
+    head, index = _indexed(head, path)
     names = [f.name for f in dataclasses.fields(obj)]
     if head not in names:
         raise ValueError(
             f"{head!r} is not a field of {type(obj).__name__}; fields: {', '.join(names)}"
         )
+    sub = getattr(obj, head)
+    if index is not None:  # one element of a tuple field: 'modes[1]', 'controller[0]'
+        if not isinstance(sub, tuple) or not -len(sub) <= index < len(sub):
+            held = f"a tuple of {len(sub)}" if isinstance(sub, tuple) else type(sub).__name__
+            raise ValueError(
+                f"cannot set {path!r}: {type(obj).__name__}.{head} is {held}, "
+                f"it has no element [{index}]"
+            )
+        elem = value if not rest else set_parameter(sub[index], rest, value)
+        new = sub[:index] + (elem,) + (sub[index + 1 :] if index != -1 else ())
+        return dataclasses.replace(obj, **{head: new})
     if not rest:
         return dataclasses.replace(obj, **{head: value})
-    sub = getattr(obj, head)
     if sub is None:
         raise ValueError(f"cannot set {path!r}: {type(obj).__name__}.{head} is None")
     return dataclasses.replace(obj, **{head: set_parameter(sub, rest, value)})
+
+
+def _indexed(name, path):
+    """``('modes', 1)`` of ``'modes[1]'``, ``(name, None)`` without an index."""
+    if "[" not in name:
+        return name, None
+    m = re.fullmatch(r"(\w+)\[(-?\d+)\]", name)
+    if m is None:
+        raise ValueError(f"bad element {name!r} in parameter path {path!r}: use name[index]")
+    return m.group(1), int(m.group(2))
 
 
 # ============================================================================ engine

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 DESCRIPTION = (
     "Stability limits of the file's model along one parameter: a key of the file in its "
-    "units (e.g. flap.f_fl_Hz, actuator.t_half_s, controller.A_dp, section.eps_ea), or a "
-    "dotted path of the model's fields in SI units (e.g. flap.omega_fl [rad/s], t_half)."
+    "units (e.g. flap.f_fl_Hz, actuator.t_half_s, controller.A_dp, section.eps_ea; with "
+    "several flap modes or controllers flap[1].f_fl_Hz, controller[0].A_dp, "
+    "actuator.t_half_s[1]), or a dotted path of the model's fields in SI units (e.g. "
+    "flap.omega_fl [rad/s], t_half, flap.modes[1].omega_fl)."
 )
 
 

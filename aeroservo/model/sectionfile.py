@@ -111,14 +111,24 @@ def model_parameter(path):
     Parameters
     ----------
     path : str
-        ``table.key`` of a section file, or a dotted model path (``'flap.omega_fl'``),
-        which is returned as it is, with scale 1.
+        ``table.key`` of a section file (``'flap[1].f_fl_Hz'``, ``'controller[0].A_dp'``,
+        ``'actuator.t_half_s[1]'`` for one of several flap modes, controllers or
+        actuators), or a dotted model path (``'flap.omega_fl'``), which is returned as it
+        is, with scale 1.
 
     Returns
     -------
     (str, float)
         The model path and the factor ``model value / file value``.
     """
+    m = re.fullmatch(r"(flap|controller)\[(\d+)\]\.(\w+)", path)
+    if m and f"{m.group(1)}.{m.group(3)}" in FILE_PARAMETERS:  # one of several tables
+        model_path, scale = FILE_PARAMETERS[f"{m.group(1)}.{m.group(3)}"]
+        head = "flap.modes" if m.group(1) == "flap" else "controller"
+        return f"{head}[{m.group(2)}]" + model_path[len(m.group(1)) :], scale
+    m = re.fullmatch(r"actuator\.t_half_s\[(\d+)\]", path)
+    if m:
+        return f"t_half[{m.group(1)}]", 1.0
     return FILE_PARAMETERS.get(path, (path, 1.0))
 
 
