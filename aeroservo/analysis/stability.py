@@ -36,7 +36,7 @@ import numpy as np
 from .._checks import check_speed_range
 from ..errors import UnresolvedCrossingWarning
 from ..model.descriptor import Model
-from ..model.diagnostics import warn_degeneracies
+from ..model.diagnostics import prefetch_speed_reasons, warn_degeneracies
 from .continuation import (
     DEFAULT_N,
     NEUTRAL_TOL,
@@ -125,22 +125,17 @@ def speed_problem(model) -> Problem:
 ROUNDING_MARGIN = 1.0
 
 
-def _check_resolvable(model, U_min):
+def _check_resolvable(model, U_min, lam=None):
     """Refuse a lowest speed where the sign of ``Re λ`` is below rounding.
 
     The aerodynamic damping of the structural modes vanishes with ``U0`` while terms like
     the AoA sensor's ``ẏ/U0`` grow, so below some speed every ``Re λ`` of a lightly damped
     mode is smaller than the rounding of the eigenvalues (``eps ‖E⁻¹A‖``): stability has
-    no numerical meaning there.
+    no numerical meaning there.  ``lam``: ``(eigenvalues, ‖E⁻¹A‖)`` at ``U_min`` if known
+    (:func:`_lowest_speed_eigenvalues`).
     """
-    pencil = _pencil(model)
-    if hasattr(pencil, "operator"):
-        M = pencil.operator(np.array([U_min]))[0][0]
-    else:
-        E, A = pencil(np.array([U_min]))[:2]
-        M = np.linalg.solve(E[0], A[0])
-    lam = np.linalg.eigvals(M)
-    noise = ROUNDING_MARGIN * np.finfo(float).eps * np.linalg.norm(M)
+    lam, norm = lam or _lowest_speed_eigenvalues([model], [U_min])[0]
+    noise = ROUNDING_MARGIN * np.finfo(float).eps * norm
     bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
     if bad.any():
         raise ValueError(
@@ -149,6 +144,28 @@ def _check_resolvable(model, U_min):
             f"rounding of the eigenproblem ({noise:.3g} 1/s), so their sign has no "
             "meaning; choose a larger U_min"
         )
+
+
+def _lowest_speed_eigenvalues(models, U_mins):
+    """``(eigenvalues, ‖E⁻¹A‖)`` of each model at its ``U_min``: one eigenvalue call for
+    all the models whose matrices have one size."""
+    mats = []
+    for model, U_min in zip(models, U_mins):
+        pencil = _pencil(model)
+        if hasattr(pencil, "operator"):
+            mats.append(pencil.operator(np.array([U_min]))[0][0])
+        else:
+            E, A = pencil(np.array([U_min]))[:2]
+            mats.append(np.linalg.solve(E[0], A[0]))
+    out = [None] * len(mats)
+    by_size = {}
+    for i, M in enumerate(mats):
+        by_size.setdefault(M.shape, []).append(i)
+    for idx in by_size.values():
+        lam = np.linalg.eigvals(np.stack([mats[i] for i in idx]))
+        for i, li in zip(idx, lam):
+            out[i] = (li, np.linalg.norm(mats[i]))
+    return out
 
 
 def _speed_grid(U_range, n, speeds):
@@ -252,11 +269,15 @@ def stability_many(
     n = check_grid_size(n) if shared is None else n
     for model in models:
         U, rng = shared or _speed_grid(default_speed_range(model), n, None)
-        if isinstance(model, Model):  # say where the theory has no meaning (§5)
-            warn_degeneracies(model, rng, stacklevel=stacklevel)
-        _check_resolvable(model, rng[0])
         grids.append(U.copy())
         ranges.append(rng)
+    # the checks of all the models in stacked calls, then their warnings and errors in order
+    prefetch_speed_reasons(models, ranges)
+    lowest = _lowest_speed_eigenvalues(models, [r[0] for r in ranges])
+    for model, rng, lam in zip(models, ranges, lowest):
+        if isinstance(model, Model):  # say where the theory has no meaning (§5)
+            warn_degeneracies(model, rng, stacklevel=stacklevel)
+        _check_resolvable(model, rng[0], lam)
     results = continuation_many(
         [speed_problem(m) for m in models],
         grids,

@@ -147,56 +147,81 @@ def _k_reasons(model, U_min, U_max):
 
 
 def _pencil_reasons(model, U_min, U_max):
-    out = []
-    U = np.array(sorted({U_min, U_max}))
-    try:
-        if isinstance(model, Model):  # the pencil's fit and the check in one evaluation
-            pencil, (Ed, Ad, _) = model._pencil_and_descriptor(U)
-        else:
-            pencil, (Ed, Ad, _) = model.pencil, model.descriptor(U)
-        Ep, Ap, _ = pencil(U)
-    except (ValueError, np.linalg.LinAlgError):
-        return out
-    # Both speeds at once (a stack is one LAPACK call per routine, the same values as
-    # matrix by matrix): equilibrated condition numbers of E, then the eigenvalues of the
-    # pencil and of the descriptor at the speeds where E is well conditioned.
-    d = np.sqrt(np.abs(np.diagonal(Ed, axis1=1, axis2=2)))
-    d[d == 0] = 1.0
-    with np.errstate(all="ignore"):
-        conds = np.linalg.cond(Ed / d[:, :, None] / d[:, None, :])
-    good = [i for i, c in enumerate(conds) if np.isfinite(c) and c <= COND_MAX]
-    lams = _eigenvalues(np.concatenate([Ep[good], Ed[good]]), np.concatenate([Ap[good], Ad[good]]))
-    for i, u in enumerate(U):
-        cond = conds[i]
-        if i not in good:
-            out.append(
-                f"ill-conditioned pencil: the mass matrix E at U0 = {u:.4g} m/s has a "
-                f"condition number {cond:.3g} (equilibrated) above {COND_MAX:g}"
-            )
+    return _pencil_reasons_many([(model, U_min, U_max)])[0]
+
+
+def _pencil_reasons_many(cases):
+    """:func:`_pencil_reasons` of ``(model, U_min, U_max)`` cases, the linear algebra of
+    all the cases whose matrices have one size in single stacked calls (a stack is one
+    LAPACK call per routine, the same values as matrix by matrix)."""
+    out = [[] for _ in cases]
+    groups = {}  # matrix size -> [(case index, U, Ed, Ad, Ep, Ap)]
+    for c, (model, U_min, U_max) in enumerate(cases):
+        U = np.array(sorted({U_min, U_max}))
+        try:
+            if isinstance(model, Model):  # the pencil's fit and the check in one evaluation
+                pencil, (Ed, Ad, _) = model._pencil_and_descriptor(U)
+            else:
+                pencil, (Ed, Ad, _) = model.pencil, model.descriptor(U)
+            Ep, Ap, _ = pencil(U)
+        except (ValueError, np.linalg.LinAlgError):
             continue
-        lp, ld = lams[good.index(i)], lams[len(good) + good.index(i)]
-        if lp is None or ld is None:
-            continue
-        if not (np.all(np.isfinite(lp)) and np.all(np.isfinite(ld))):
-            out.append(f"ill-conditioned pencil: non-finite eigenvalues at U0 = {u:.4g} m/s")
-            continue
-        # Pairs the two sets, which agree to rounding unless the pencil is the problem;
-        # cheapest first is then exact, and when they do not agree the error is large
-        # under any pairing (aeroservo._assign).
-        c = greedy_assignment(np.abs(lp[:, None] - ld[None, :]))
-        err = float(np.max(np.abs(lp - ld[c])))
-        osc = ld[np.abs(ld.imag) > 1e-9 * np.abs(ld)]
-        if osc.size == 0:
-            continue
-        damping = float(np.min(np.abs(osc.real)))
-        if err > PENCIL_TOL * damping:
-            out.append(
-                f"ill-conditioned pencil: at U0 = {u:.4g} m/s the speed pencil's eigenvalues "
-                f"differ from the direct descriptor's by {err:.3g} 1/s, more than "
-                f"{PENCIL_TOL:g} of the smallest modal damping |Re λ| = {damping:.3g} 1/s: "
-                "the sign of the damping, and so stability, is not resolved"
-            )
+        groups.setdefault(Ed.shape[-1], []).append((c, U, Ed, Ad, Ep, Ap))
+    for members in groups.values():
+        # equilibrated condition numbers of E, then the eigenvalues of the pencil and of
+        # the descriptor at the speeds where E is well conditioned
+        Ed = np.concatenate([m[2] for m in members])
+        d = np.sqrt(np.abs(np.diagonal(Ed, axis1=1, axis2=2)))
+        d[d == 0] = 1.0
+        with np.errstate(all="ignore"):
+            conds = np.linalg.cond(Ed / d[:, :, None] / d[:, None, :])
+        good = np.isfinite(conds) & (conds <= COND_MAX)
+        Ad = np.concatenate([m[3] for m in members])
+        Ep = np.concatenate([m[4] for m in members])
+        Ap = np.concatenate([m[5] for m in members])
+        g = np.nonzero(good)[0]
+        lams = _eigenvalues(np.concatenate([Ep[g], Ed[g]]), np.concatenate([Ap[g], Ad[g]]))
+        row = dict(zip(g.tolist(), range(g.size)))
+        at = 0
+        for c, U, *_ in members:
+            for i, u in enumerate(U):
+                msg = _pencil_message(u, conds[at + i], row.get(at + i), lams, g.size)
+                if msg:
+                    out[c].append(msg)
+            at += U.size
     return out
+
+
+def _pencil_message(u, cond, r, lams, n_good):
+    """The reason at one speed ``u`` (or None): ``r`` its row among the well-conditioned
+    ones (None if ``E`` is not), ``lams`` their pencil eigenvalues, then the descriptor's."""
+    if r is None:
+        return (
+            f"ill-conditioned pencil: the mass matrix E at U0 = {u:.4g} m/s has a "
+            f"condition number {cond:.3g} (equilibrated) above {COND_MAX:g}"
+        )
+    lp, ld = lams[r], lams[n_good + r]
+    if lp is None or ld is None:
+        return None
+    if not (np.all(np.isfinite(lp)) and np.all(np.isfinite(ld))):
+        return f"ill-conditioned pencil: non-finite eigenvalues at U0 = {u:.4g} m/s"
+    # Pairs the two sets, which agree to rounding unless the pencil is the problem;
+    # cheapest first is then exact, and when they do not agree the error is large
+    # under any pairing (aeroservo._assign).
+    c = greedy_assignment(np.abs(lp[:, None] - ld[None, :]))
+    err = float(np.max(np.abs(lp - ld[c])))
+    osc = ld[np.abs(ld.imag) > 1e-9 * np.abs(ld)]
+    if osc.size == 0:
+        return None
+    damping = float(np.min(np.abs(osc.real)))
+    if err > PENCIL_TOL * damping:
+        return (
+            f"ill-conditioned pencil: at U0 = {u:.4g} m/s the speed pencil's eigenvalues "
+            f"differ from the direct descriptor's by {err:.3g} 1/s, more than "
+            f"{PENCIL_TOL:g} of the smallest modal damping |Re λ| = {damping:.3g} 1/s: "
+            "the sign of the damping, and so stability, is not resolved"
+        )
+    return None
 
 
 def _eigenvalues(E, A):
@@ -263,11 +288,35 @@ def _speed_reasons(model, U_min, U_max):
     immutable, like its cached pencil, and every sweep of it checks them again)."""
     if not isinstance(model, Model):
         return _k_reasons(model, U_min, U_max) + _pencil_reasons(model, U_min, U_max)
-    cache = model.__dict__.setdefault("_speed_reasons", {})
-    key = (float(U_min), float(U_max))
-    if key not in cache:
-        cache[key] = tuple(_k_reasons(model, U_min, U_max) + _pencil_reasons(model, U_min, U_max))
-    return list(cache[key])
+    prefetch_speed_reasons([model], [(U_min, U_max)])
+    return list(model.__dict__["_speed_reasons"][(float(U_min), float(U_max))])
+
+
+def prefetch_speed_reasons(models, ranges):
+    """Compute and keep the speed checks of many Models at once (their linear algebra in
+    stacked calls), so that :func:`degeneracies` of each over its range finds them.
+
+    Parameters
+    ----------
+    models : sequence of Model
+        Other objects are skipped (they are checked when asked).
+    ranges : sequence of (float, float)
+        ``(U_min, U_max)`` [m/s] of each model, checked values.
+    """
+    todo, seen = [], set()
+    for model, (U_min, U_max) in zip(models, ranges):
+        if not isinstance(model, Model):
+            continue
+        cache = model.__dict__.setdefault("_speed_reasons", {})
+        key = (float(U_min), float(U_max))
+        if key not in cache and (id(model), key) not in seen:  # a model twice: once
+            seen.add((id(model), key))
+            todo.append((model, key, cache))
+    if not todo:
+        return
+    pencil = _pencil_reasons_many([(m, lo, hi) for m, (lo, hi), _ in todo])
+    for (model, key, cache), reasons in zip(todo, pencil):
+        cache[key] = tuple(_k_reasons(model, *key) + reasons)
 
 
 def warn_degeneracies(model, U_range=None, stacklevel=2) -> list:
