@@ -165,6 +165,35 @@ def test_locus_march_sweep_tune_sensor_on_files(tmp_path, capsys):
     assert main(["locus", example_path("reference_flap"), "--speed", "60"]) == 2
 
 
+def test_commands_on_a_file_with_two_flap_modes(tmp_path, capsys):
+    from aeroservo.model.sensors import constant_pressure_point
+
+    two = example_path("two_flap_modes")
+    model = load_case(two).model
+    # the sensor point of the chosen mode (plumbing: the library's answer for that mode)
+    assert main(["sensor", two, "--mode", "1", "--json", str(tmp_path / "p.json")]) == 0
+    got = json.loads((tmp_path / "p.json").read_text())
+    assert got["mode"] == 1 and got["eps"] == constant_pressure_point(model.flap.modes[1]).eps
+    capsys.readouterr()
+    assert main(["sensor", two]) == 2  # which mode?
+    assert "--mode 0..1" in capsys.readouterr().err
+    assert main(["sensor", two, "--mode", "2"]) == 2
+    # one mode's frequency swept, by the file key of the second [[flap]] table: the middle
+    # value is the file's own 80 Hz, so its limit is the stability command's
+    sw = tmp_path / "s.json"
+    argv = ["sweep", two, "--param", "flap[1].f_fl_Hz", "--values", "60:100:3", "--json", str(sw)]
+    assert main(argv) == 0
+    data = json.loads(sw.read_text())
+    from aeroservo import stability
+
+    ref = stability(model, tuple(data["U_range_m_s"])).upper_limit
+    assert data["points"][1]["value"] == 80.0
+    hi = max(iv["hi_m_s"] for iv in data["points"][1]["stable_intervals"])
+    assert hi == pytest.approx(ref, rel=1e-8)
+    assert main(["locus", two, "--speed", "60"]) == 2  # a root locus is of one loop
+    assert "one controller, one flap mode" in capsys.readouterr().err
+
+
 def test_study_refuses_a_directory_with_results(tmp_path, capsys):
     (tmp_path / "flap_stiffness.png").write_bytes(b"old")
     assert main(["study", "1", "--out", str(tmp_path)]) == 2

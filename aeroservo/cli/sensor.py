@@ -13,6 +13,13 @@ def add_arguments(p):
     from ._common import add_file_argument, add_output_arguments
 
     add_file_argument(p)
+    p.add_argument(
+        "--mode",
+        type=int,
+        default=None,
+        metavar="J",
+        help="the flap mode (0-based, in the order of the [[flap]] tables) of a file with several",
+    )
     add_output_arguments(p)
 
 
@@ -32,10 +39,21 @@ def run(args) -> int:
     model = load_file_case(args.file).model
     if model.flap is None:
         raise ValueError(f"{args.file}: the rigid airfoil has no flap (add a [flap] table)")
+    modes = model.flaps
+    if args.mode is None and len(modes) > 1:
+        raise ValueError(
+            f"{args.file} has {len(modes)} flap modes: choose one with --mode 0..{len(modes) - 1}"
+        )
+    j = 0 if args.mode is None else args.mode
+    if not 0 <= j < len(modes):
+        raise ValueError(
+            f"--mode {j}: {args.file} has {len(modes)} flap mode(s), 0..{len(modes) - 1}"
+        )
     from ..model.sensors import constant_pressure_point
 
-    res = constant_pressure_point(model.flap)
-    print(f"{args.file}: {model.label}, hinge at ε = {res.eps_hp:g}")
+    res = constant_pressure_point(modes[j])
+    which = f", flap mode {j}" if len(modes) > 1 else ""
+    print(f"{args.file}: {model.label}{which}, hinge at ε = {res.eps_hp:g}")
     if res.eps is None:
         print("no constant-pressure point ahead of the hinge")
     else:
@@ -53,6 +71,7 @@ def run(args) -> int:
     data = dict(
         command="sensor",
         file=args.file,
+        mode=j,
         eps=res.eps,
         roots=list(res.roots),
         eps_hp=res.eps_hp,
