@@ -308,3 +308,33 @@ def test_validation_figure_has_no_blank_panels():
     fig = validation_figure(study, (), None)
     assert fig.axes and all(ax.get_lines() for ax in fig.axes)
     matplotlib.pyplot.close(fig)
+
+
+@pytest.mark.parametrize("count", [1, 2, 3, 7])
+def test_stability_grid_legend_fits_the_figure(results, count):
+    # drawn and measured: the legend's box lies inside the saved figure, for any number of
+    # panels (one configuration puts it to the right, more in as many columns as fit)
+    fig = Figure(layout="constrained")
+    plot_stability_grid(results[:count], fig=fig)
+    fig.canvas.draw()
+    box = fig.legends[0].get_window_extent()
+    W, H = fig.bbox.width, fig.bbox.height
+    assert box.x0 >= -1 and box.x1 <= W + 1 and box.y0 >= -1 and box.y1 <= H + 1, (box, W, H)
+
+
+def test_several_flap_modes_are_told_apart(tmp_path):
+    from aeroservo.model.sectionfile import example_path, load_case
+
+    res = stability(load_case(example_path("two_flap_modes")).model, (1, 300), 100)
+    fig = Figure(layout="constrained")
+    axes = plot_stability_grid([res], fig=fig)
+    legend = _legend_texts(fig)
+    assert "flap mode 1" in legend and "flap mode 2" in legend
+    styles = {
+        (to_hex(ln.get_color()), str(ln.get_linestyle()))
+        for ln in fig.legends[0].get_lines()
+        if ln.get_label().startswith("flap mode")
+    }
+    assert len(styles) == 2  # two modes, two looks
+    assert len(style.FLAP_MODE_STYLES) >= 2
+    _units(axes[0, 0])

@@ -14,6 +14,7 @@ from .style import (
     OKABE_ITO,
     config_label,
     config_style,
+    mode_label,
     mode_style,
     rc_context,
 )
@@ -209,7 +210,7 @@ def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True):
                     continue
                 z = np.where(modes[:, j] == g, lam[:, j], np.nan)
                 st = mode_style(g)
-                ax.plot(z.real, z.imag, lw=1.3, label=f"{g} mode", **st)
+                ax.plot(z.real, z.imag, lw=1.3, label=mode_label(g), **st)
             if not (hide_wake and modes[0, j] == "wake"):
                 _arrow(ax, lam[:, j], len(r.U) // 2, mode_style(modes[len(r.U) // 2, j])["color"])
         p0 = lam[0]

@@ -14,6 +14,7 @@ from .style import (
     LABELS,
     MODE_STYLES,
     mark_clipped,
+    mode_label,
     mode_style,
     rc_context,
 )
@@ -100,9 +101,9 @@ def _handles(drawn, marks):
     h = []
     for mode in MODE_STYLES:
         if mode in drawn:
-            h.append(Line2D([], [], lw=1.4, label=f"{mode} mode", **mode_style(mode)))
+            h.append(Line2D([], [], lw=1.4, label=mode_label(mode), **mode_style(mode)))
     for mode in sorted(drawn - set(MODE_STYLES)):
-        h.append(Line2D([], [], lw=1.4, label=f"{mode} mode", **mode_style(mode)))
+        h.append(Line2D([], [], lw=1.4, label=mode_label(mode), **mode_style(mode)))
     if "stable" in marks:
         h.append(Patch(label="stable speeds (every mode damped)", **_STABLE))
     for kind in ("flutter", "divergence", "singular"):
@@ -214,7 +215,9 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
     ncols = max(1, min(ncols, n))
     nrows = int(np.ceil(n / ncols))
     with rc_context():
-        size = (3.6 * ncols + 0.6, 4.2 * nrows + 1.4)
+        # one configuration: the legend to the right (below, it would be wider than the panel)
+        side = ncols == 1
+        size = (3.6 * ncols + (3.6 if side else 0.6), 4.2 * nrows + (0.4 if side else 1.4))
         if fig is None:  # pyplot only for a new figure (a given one may be pyplot-free)
             import matplotlib.pyplot as plt
 
@@ -253,9 +256,11 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
                 for ax in axes[row]:
                     ax.set_ylim(lim)
         handles = _handles(drawn, marks)
-        fig.legend(
-            handles=handles, loc="outside lower center", ncol=min(4, len(handles)), frameon=False
-        )
+        if side:
+            fig.legend(handles=handles, loc="outside right upper", frameon=False)
+        else:  # as many columns as fit the width (a label is about 2.5 in wide)
+            ncol = max(1, min(4, len(handles), int(size[0] // 2.5)))
+            fig.legend(handles=handles, loc="outside lower center", ncol=ncol, frameon=False)
         fig._aeroservo_legend_handles = handles
         if title:
             fig.suptitle(title)

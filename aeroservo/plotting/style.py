@@ -25,6 +25,8 @@ __all__ = [
     "config_name",
     "readable",
     "MODE_STYLES",
+    "FLAP_MODE_STYLES",
+    "mode_label",
     "mode_style",
     "BOUNDARY_STYLES",
     "CROSSING_MARKERS",
@@ -174,15 +176,47 @@ MODE_STYLES = {
 }
 
 
+#: Several flap modes (``flap1``, ``flap2``, ...): the first keeps the flap's style, the
+#: others darker blues with their own dashes (cycled beyond four).
+FLAP_MODE_STYLES = (
+    MODE_STYLES["flap"],
+    dict(color="#4292C6", ls=(0, (4, 1.5, 1, 1.5, 1, 1.5))),
+    dict(color="#9ECAE1", ls=(0, (7, 2))),
+    dict(color="#3182BD", ls=(0, (2, 1))),
+)
+
+
+def _flap_index(mode):
+    """``j`` of ``'flap<j>'`` (1-based), or None."""
+    if isinstance(mode, str) and mode.startswith("flap") and mode[4:].isdigit():
+        return int(mode[4:])
+    return None
+
+
 def mode_style(mode):
     """Line keywords of a mode (``color``, ``ls``); unknown modes dark grey, solid.
 
     Parameters
     ----------
     mode : str
-        Dominant degree of freedom (heave, pitch, flap, ...).
+        Dominant degree of freedom (heave, pitch, flap, ``flap1``, ``flap2`` ...).
     """
+    j = _flap_index(mode)
+    if j is not None:
+        return dict(FLAP_MODE_STYLES[(j - 1) % len(FLAP_MODE_STYLES)])
     return dict(MODE_STYLES.get(mode, dict(color="0.25", ls="-")))
+
+
+def mode_label(mode):
+    """Legend text of a mode: ``'pitch mode'``, ``'flap mode 2'`` for ``'flap2'``.
+
+    Parameters
+    ----------
+    mode : str
+        Dominant degree of freedom.
+    """
+    j = _flap_index(mode)
+    return f"flap mode {j}" if j is not None else f"{mode} mode"
 
 
 #: Line style of a stability boundary by the kind of its crossing.
