@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 DESCRIPTION = (
     "Stability limits of the file's model along one parameter: a key of the file in its "
     "units (e.g. flap.f_fl_Hz, actuator.t_half_s, controller.A_dp, section.eps_ea; with "
@@ -9,6 +11,43 @@ DESCRIPTION = (
     "actuator.t_half_s[1]), or a dotted path of the model's fields in SI units (e.g. "
     "flap.omega_fl [rad/s], t_half, flap.modes[1].omega_fl)."
 )
+
+
+#: Units of the section-file keys by the suffix of their name (docs/theory.md §14).
+KEY_UNITS = (
+    ("_s_per_m", "s/m"),
+    ("_per_m", "1/m"),
+    ("_rad_s", "rad/s"),
+    ("_kg_m3", "kg/m³"),
+    ("_kg_m_s2", "kg m/s²"),
+    ("_kg_m_s", "kg m/s"),
+    ("_kg_m", "kg/m"),
+    ("_m_s", "m/s"),
+    ("_Hz", "Hz"),
+    ("_m", "m"),
+    ("_s", "s"),
+)
+
+
+def axis_label(param, path):
+    """``'flap[1].f_fl [Hz]'`` of the key ``'flap[1].f_fl_Hz'``; a model path in SI units
+    takes the unit of the file key that names the same field."""
+    from ..model.sectionfile import FILE_PARAMETERS
+
+    name = param
+    if param == path:  # a model path: the unit of its file key of scale 1, if any
+        bare = re.sub(r"\[-?\d+\]", "", path).replace("flap.modes.", "flap.")
+        keys = [k for k, (p, sc) in FILE_PARAMETERS.items() if p == bare and sc == 1.0]
+        param = keys[0] if keys else param
+    head, _, last = param.rpartition(".")
+    m = re.fullmatch(r"(.*?)(\[-?\d+\])?", last)  # 't_half_s[1]': the index after the unit
+    last, index = m.group(1), m.group(2) or ""
+    for suffix, unit in KEY_UNITS:
+        if last.endswith(suffix):
+            if name != param:  # a model path: its own name, the key's unit
+                return f"{name} [{unit}]"
+            return f"{head + '.' if head else ''}{last[: -len(suffix)]}{index} [{unit}]"
+    return f"{name} [-]"
 
 
 def parse_values(text):
@@ -111,7 +150,9 @@ def run(args) -> int:
         import matplotlib
 
         matplotlib.use("Agg")
-        ax = res.plot()
+        # the x axis as the user named the parameter, in its units (the file's, or SI)
+        res.units[path] = axis_label(args.param, path)
+        ax = res.plot(scale=None if scale == 1.0 else 1.0 / scale)
         out.add(outputs["plot"], figure_writer(ax.figure))
     out.add_text(
         outputs.get("json"),

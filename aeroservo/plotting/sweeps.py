@@ -307,14 +307,16 @@ def plot_stable_regions(
                     U, color=CONFIG_COLOURS[key], lw=1.0, ls=config_style(key)["ls"], zorder=5
                 )
                 if i == 0:
+                    # below its line where the undeflected flap's label sits just above it
+                    below = bool(ref_pts) and abs(yr[-1] - U) < 0.1 * ytop
                     ax.annotate(
                         label,
                         (1.0, U),
                         xycoords=("axes fraction", "data"),
-                        xytext=(-2, 3),
+                        xytext=(-2, -3 if below else 3),
                         textcoords="offset points",
                         ha="right",
-                        va="bottom",
+                        va="top" if below else "bottom",
                         fontsize="small",
                         color=CONFIG_COLOURS[key],
                     )
@@ -608,7 +610,8 @@ def plot_sweep(
         ax.set_title(title if title is not None else result.title)
         if legend:
             h, _ = ax.get_legend_handles_labels()
-            ax.legend(handles=h + extra, loc="lower right", ncol=2)
+            h = h + extra  # where it hides the least; two columns only for many entries
+            ax.legend(handles=h, loc="best", ncol=2 if len(h) > 3 else 1)
         ax.grid(alpha=0.3)
     return ax
 
