@@ -198,7 +198,8 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
         Panel titles (default each result's ``label``).
     ncols : int
         Configurations per row.
-    fig : matplotlib Figure, optional
+    fig : matplotlib Figure or SubFigure, optional
+        Drawn on (a Figure is sized to the grid; a SubFigure keeps its size).
     title : str, optional
     hide_wake : bool
         Leave out real wake branches.
@@ -222,7 +223,7 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
             import matplotlib.pyplot as plt
 
             fig = plt.figure(figsize=size, layout="constrained")
-        else:
+        elif hasattr(fig, "set_size_inches"):  # a Figure; a SubFigure keeps its parent's
             fig.set_size_inches(*size)
         axes = fig.subplots(
             2 * nrows,
