@@ -17,7 +17,7 @@ import pytest
 
 from aeroservo.analysis import continuation as cont
 from aeroservo.analysis.stability import eigenvalues, stability
-from aeroservo.errors import UnresolvedCrossingWarning
+from aeroservo.errors import DegenerateModelWarning, UnresolvedCrossingWarning
 from aeroservo.model.aerodynamics import JONES, RISO_B1_18
 from aeroservo.model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from aeroservo.model.descriptor import Model
@@ -82,16 +82,24 @@ def test_aoa_34_at_n5_flutters_at_95_834():
 
 
 def test_wide_range_rigid_flutters_at_142():
-    r = stability(reference_model("rigid"), (1.0, 1e5), 300)
+    # the answer, and the warning that the lag fit is extrapolated at the top of the range
+    with pytest.warns(DegenerateModelWarning, match="reduced frequency"):
+        r = stability(reference_model("rigid"), (1.0, 1e5), 300)
     assert r.stable_intervals[0].hi == pytest.approx(142.176, abs=6e-4)
     assert r.flutter.U == pytest.approx(142.176, abs=6e-4)
-    r6 = stability(reference_model("rigid"), (1.0, 1e6), 50)
+    with pytest.warns(DegenerateModelWarning, match="reduced frequency"):
+        r6 = stability(reference_model("rigid"), (1.0, 1e6), 50)
     assert r6.flutter.U == pytest.approx(142.176, abs=6e-4)
 
 
 def test_speed_too_low_for_meaning_is_refused():
-    with pytest.raises(ValueError, match="U_min"):
+    # warned (the reduced frequencies, the pencil) and then refused, before any sweep
+    with pytest.warns(DegenerateModelWarning) as rec, pytest.raises(ValueError, match="U_min"):
         stability(reference_model("rigid"), (1e-12, 300.0), 50)
+    assert {str(w.message).split(": ")[1] for w in rec} >= {
+        "reduced frequency out of range",
+        "ill-conditioned pencil",
+    }
 
 
 @pytest.mark.parametrize("bad", [0.0, -1e-6, float("nan"), 1.0, 10.0, float("inf")])

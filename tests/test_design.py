@@ -149,7 +149,7 @@ def test_user_controller_with_states_equals_builtin_lag(name):
 def test_several_sensor_points():
     m = reference_model("flap")
     P = design.plant(m, U, eps_p=[-0.8, -0.029])
-    ref = assembly.plant(reference_model("dp_029"), U)
+    ref = assembly.interconnect_plant(reference_model("dp_029"), U)
     i, j = P.output_labels.index("dp@-0_029"), ref.output_labels.index("dp")
     assert _rel(P.C[i], ref.C[j]) < 1e-12 and _rel(P.D[i], ref.D[j]) < 1e-12
     assert np.array_equal(P.C[P.output_labels.index("dp")], P.C[P.output_labels.index("dp@-0_8")])

@@ -115,6 +115,10 @@ def _flutter(m, U_range=(5.0, 400.0), n=200, near=None):
 STIFF_FACTORS = (1e1, 1e2, 1e3, 1e4)
 
 
+# the stiff second mode is meant to be far outside the lag fit's range of k (it is warned)
+@pytest.mark.filterwarnings(
+    "ignore:.*out of range: the flap mode 2 frequency:aeroservo.errors.DegenerateModelWarning"
+)
 def test_stiff_light_second_mode_converges_to_one_mode():
     sec, flap = reference_section()
     U1 = _flutter(Model(sec, flap))
@@ -202,6 +206,10 @@ def test_modal_mass_matrix_closed_form():
         assert f.Ims == pytest.approx(one.Ims, rel=1e-13)
 
 
+# the stiff second mode is meant to be far outside the lag fit's range of k (it is warned)
+@pytest.mark.filterwarnings(
+    "ignore:.*out of range: the flap mode 2 frequency:aeroservo.errors.DegenerateModelWarning"
+)
 def test_flutter_mode_of_two_modes_tends_to_the_one_mode_shape():
     """Second formulation: a stiff, light second mode leaves the flutter eigenvector of the
     one-mode model (heave, pitch, flap 1 as before; flap 2 vanishing)."""
