@@ -117,7 +117,7 @@ STIFF_FACTORS = (1e1, 1e2, 1e3, 1e4)
 
 # the stiff second mode is meant to be far outside the lag fit's range of k (it is warned)
 @pytest.mark.filterwarnings(
-    "ignore:.*out of range: the flap mode 2 frequency:aeroservo.errors.DegenerateModelWarning"
+    "ignore:.*out of range..the flap mode 2 frequency:aeroservo.errors.DegenerateModelWarning"
 )
 def test_stiff_light_second_mode_converges_to_one_mode():
     sec, flap = reference_section()
@@ -208,7 +208,7 @@ def test_modal_mass_matrix_closed_form():
 
 # the stiff second mode is meant to be far outside the lag fit's range of k (it is warned)
 @pytest.mark.filterwarnings(
-    "ignore:.*out of range: the flap mode 2 frequency:aeroservo.errors.DegenerateModelWarning"
+    "ignore:.*out of range..the flap mode 2 frequency:aeroservo.errors.DegenerateModelWarning"
 )
 def test_flutter_mode_of_two_modes_tends_to_the_one_mode_shape():
     """Second formulation: a stiff, light second mode leaves the flutter eigenvector of the
