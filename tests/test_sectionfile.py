@@ -196,6 +196,18 @@ def test_case_carries_the_sweep(tmp_path):
 _f = st.floats
 
 
+def _random_flap(draw, shape):
+    """A flap of ``shape`` with drawn frequency [rad/s], modal mass, Ins, Ims and damping."""
+    return Flap(
+        shape,
+        draw(_f(0.0, 2000.0)),
+        draw(_f(1e-8, 1.0)),
+        draw(_f(-1.0, 1.0)),
+        draw(_f(-1.0, 1.0)),
+        draw(_f(0.0, 0.2)),
+    )
+
+
 @st.composite
 def models(draw):
     b = draw(_f(0.05, 5.0))
@@ -241,14 +253,7 @@ def models(draw):
         eps = np.linspace(eps_hp, 1.0, k)
         vals = [0.0] + draw(st.lists(_f(-0.5, 0.5), min_size=k - 1, max_size=k - 1))
         shape = SampledShape(tuple(eps), tuple(vals))
-    flap = Flap(
-        shape,
-        draw(_f(0.0, 2000.0)),
-        draw(_f(1e-8, 1.0)),
-        draw(_f(-1.0, 1.0)),
-        draw(_f(-1.0, 1.0)),
-        draw(_f(0.0, 0.2)),
-    )
+    flap = _random_flap(draw, shape)
     ctrl_kind = draw(st.sampled_from(["none", "heave", "aoa", "dp"]))
     ctrl = None
     if ctrl_kind == "heave":
@@ -594,16 +599,7 @@ def multi_mode_models(draw):
                 ]
             )
         )
-        modes.append(
-            Flap(
-                shape,
-                draw(_f(0.0, 2000.0)),
-                draw(_f(1e-8, 1.0)),
-                draw(_f(-1.0, 1.0)),
-                draw(_f(-1.0, 1.0)),
-                draw(_f(0.0, 0.2)),
-            )
-        )
+        modes.append(_random_flap(draw, shape))
     mm = [f.m_mod for f in modes]
     mass = damping = stiffness = None
     if draw(st.booleans()):
