@@ -338,3 +338,20 @@ def test_several_flap_modes_are_told_apart(tmp_path):
     assert len(styles) == 2  # two modes, two looks
     assert len(style.FLAP_MODE_STYLES) >= 2
     _units(axes[0, 0])
+
+
+def test_flutter_mode_normalised_where_the_flap_dominates():
+    # the soft flap (ω_fl/ω_α = 2) flutters in its flap mode: the flap's trailing-edge
+    # displacement is the largest weighted component, and it is shown as 1
+    m = reference_model("flap", omega_ratio=2.0)
+    r = stability(m, (1.0, 300.0), 300)
+    fm = modes.flutter_mode(m, r)
+    assert fm.dofs[int(np.argmax(fm.amplitude))] == "beta"
+    assert fm.amplitude.max() == pytest.approx(1.0, rel=1e-12)
+    assert fm.phase_deg[2] == pytest.approx(0.0, abs=1e-9)
+    # against the engine's own critical eigenvector (the Laurent pencil, not the descriptor)
+    c = next(c for c in r.crossings if c.kind == "flutter" and c.direction > 0)
+    q = np.array(c.eigenvector[m.nq : 2 * m.nq], dtype=complex)
+    q[0] /= m.section.b
+    qw = np.abs(q * np.array([1.0, 1.0, abs(m.flap.shape.u_te)]))
+    np.testing.assert_allclose(fm.amplitude, qw / qw.max(), rtol=1e-5, atol=1e-9)

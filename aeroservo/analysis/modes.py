@@ -156,7 +156,7 @@ def flutter_mode(model, result, crossing=None):
     w = np.ones(nq)
     w[2:] = [abs(f.shape.u_te) for f in flaps]
     big = int(np.argmax(np.abs(q * w)))
-    v = q / q[big]
+    v = q / (q[big] * w[big])  # the largest weighted component 1, with zero phase
     betas = ("beta",) if len(flaps) == 1 else tuple(f"beta{j + 1}" for j in range(len(flaps)))
     dofs = ("y/b", "alpha") + betas[: len(flaps)]
     eps = np.linspace(-1.0, 1.0, 201)
