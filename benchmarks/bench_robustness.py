@@ -2,13 +2,14 @@
 
 Random typical sections (with and without flaps, Jones or Risø B1-18 lags) and the
 reference section with random controllers of every family (heave PD, AoA vane, Δp
-sensor) at random sensor points, gains, flap stiffness and actuator lags are each swept on
-a coarse starting grid (5-10 speeds) over ``(0.05, 50) b ω_α`` and compared point by
-point with the number of unstable eigenvalues computed directly on a dense grid (400
-speeds).  Prints the number of models that disagree anywhere (must be 0), the number of
+sensor) at random sensor points, gains, flap stiffness and actuator lags, then (half as
+many) the reference section with 2-3 flap modes and 0-3 controllers on random modes, each
+with its own lag, are each swept on a coarse starting grid (5-10 speeds) over
+``(0.05, 50) b ω_α`` and compared point by point with the number of unstable eigenvalues
+computed directly on a dense grid (400 speeds).  Prints the number of models that disagree anywhere (must be 0), the number of
 :class:`~aeroservo.errors.UnresolvedCrossingWarning` raised, and the models refused.
 The generator and the comparison are those of ``tests/test_continuation.py`` (which runs
-40 models).
+40 and 12 models).
 
 Run: ``python benchmarks/bench_robustness.py [n_models]``
 """
@@ -31,9 +32,9 @@ _tc = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(_tc)
 
 
-def main(count=2000, seed=1):
+def main(count=2000, seed=1, kinds=(0, 1, 2), what="random models"):
     rng = np.random.default_rng(seed)
-    models = _tc.random_models(rng, count)
+    models = _tc.random_models(rng, count, kinds)
     bad, warned, degenerate, refused = [], 0, 0, 0
     t = time.perf_counter()
     for i, model in enumerate(models):
@@ -48,7 +49,7 @@ def main(count=2000, seed=1):
         degenerate += any(issubclass(x.category, DegenerateModelWarning) for x in w)
     dt = time.perf_counter() - t
     print(
-        f"{len(models)} random models, coarse grids of 5-10 speeds over (0.05, 50) b ω_α, "
+        f"{len(models)} {what}, coarse grids of 5-10 speeds over (0.05, 50) b ω_α, "
         f"dense check on 400 speeds: {len(bad)} disagree, {warned} warnings, "
         f"{refused} refused (ValueError), {degenerate} with a DegenerateModelWarning, {dt:.1f} s"
     )
@@ -57,4 +58,6 @@ def main(count=2000, seed=1):
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 2000)
+    count = int(sys.argv[1]) if len(sys.argv) > 1 else 2000
+    main(count)
+    main(count // 2, kinds=(3,), what="random models with 2-3 flap modes and 0-3 controllers")

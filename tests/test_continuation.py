@@ -21,7 +21,8 @@ from aeroservo.errors import DegenerateModelWarning, UnresolvedCrossingWarning
 from aeroservo.model.aerodynamics import JONES, RISO_B1_18
 from aeroservo.model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from aeroservo.model.descriptor import Model
-from aeroservo.model.section import typical_section
+from aeroservo.model.section import Flaps, typical_section
+from aeroservo.model.shapes import cubic_flap
 from aeroservo.paper.reference import reference_model, reference_models, reference_section
 
 # docs/theory.md §10, zero lag, ω_fl/ω_α = 5, 1-300 m/s: (stable intervals, divergence)
@@ -210,11 +211,28 @@ def test_results_to_json_and_critical_eigenvector():
 
 
 # ------------------------------------------------------------------ robustness
-def random_models(rng, count):
-    """Typical sections with and without flaps, reference sections with controllers."""
+def _density(eps):
+    """A chordwise density of the trailing edge [kg/m²] (the modal masses of random modes)."""
+    return 3.0 + 0.0 * np.asarray(eps)
+
+
+def _random_controller(rng, flap=0):
+    fam = rng.integers(3)
+    if fam == 0:
+        return HeavePD(A_y=rng.uniform(-1000, 0), B_y=rng.uniform(-50, 0), flap=flap)
+    if fam == 1:
+        return AngleOfAttack(A_alpha=rng.uniform(0, 2), eps_ctrl=rng.uniform(-2, 1), flap=flap)
+    return PressureDifference(A_dp=rng.uniform(0, 1), eps_p=rng.uniform(-0.95, 0.95), flap=flap)
+
+
+def random_models(rng, count, kinds=(0, 1, 2)):
+    """Random models of the ``kinds``: 0 typical sections, 1 typical sections with a hinged
+    flap, 2 the reference section with one controller of any family, 3 the reference
+    section with 2-3 flap modes (cubic shapes from random hinges, the modal masses from one
+    chordwise density) and 0-3 controllers on random modes."""
     out = []
     while len(out) < count:
-        kind = rng.integers(3)
+        kind = kinds[rng.integers(len(kinds))]
         try:
             if kind == 0:
                 sec, flap = typical_section(
@@ -238,19 +256,24 @@ def random_models(rng, count):
                     omega_beta_ratio=rng.uniform(0.5, 4.0),
                 )
                 out.append(Model(sec, flap))
-            else:
+            elif kind == 2:
                 sec, flap = reference_section(rng.uniform(1.0, 10.0))
-                fam = rng.integers(3)
-                if fam == 0:
-                    ctrl = HeavePD(A_y=rng.uniform(-1000, 0), B_y=rng.uniform(-50, 0))
-                elif fam == 1:
-                    ctrl = AngleOfAttack(A_alpha=rng.uniform(0, 2), eps_ctrl=rng.uniform(-2, 1))
-                else:
-                    ctrl = PressureDifference(
-                        A_dp=rng.uniform(0, 1), eps_p=rng.uniform(-0.95, 0.95)
-                    )
+                ctrl = _random_controller(rng)
                 t = 0.0 if rng.random() < 0.5 else rng.uniform(0, 0.02)
                 out.append(Model(sec, flap, controller=ctrl, t_half=t))
+            else:
+                sec, _ = reference_section()
+                nf = int(rng.integers(2, 4))
+                hinges = np.sort(rng.uniform(0.55, 0.92, nf))
+                shapes = tuple(cubic_flap(float(h)) for h in hinges)
+                omegas = sec.omega_alpha * rng.uniform(1.0, 10.0, nf)
+                fl = Flaps.from_mass_distribution(shapes, sec.b, tuple(omegas), _density, 0.01)
+                ctrls = tuple(
+                    _random_controller(rng, int(rng.integers(nf)))
+                    for _ in range(rng.integers(0, 4))
+                )
+                t = tuple(0.0 if rng.random() < 0.5 else rng.uniform(0, 0.02) for _ in range(nf))
+                out.append(Model(sec, fl, controller=ctrls or None, t_half=t))
         except ValueError:
             continue
     return out
@@ -274,13 +297,74 @@ def disagreements(model, n, dense=400):
     return int(np.sum((pred != direct) & ~near))
 
 
-def test_random_models_agree_with_dense_counts():
+@pytest.mark.parametrize(
+    "kinds, count", [((0, 1, 2), 40), ((3,), 12)], ids=["one-flap", "several-modes"]
+)
+def test_random_models_agree_with_dense_counts(kinds, count):
     rng = np.random.default_rng(20100151)
     bad, warned = 0, 0
-    for model in random_models(rng, 40):
+    models = random_models(rng, count, kinds)
+    for model in models:
         with warnings.catch_warnings(record=True) as w:
             warnings.simplefilter("always")
             bad += disagreements(model, int(rng.integers(5, 11))) > 0
         warned += sum(issubclass(x.category, UnresolvedCrossingWarning) for x in w)
     assert bad == 0
     assert warned == 0
+    if kinds == (3,):  # the loop did see several modes and several loops
+        assert all(m.nf >= 2 for m in models)
+        assert any(isinstance(m.controller, tuple) and len(m.controller) >= 2 for m in models)
+
+
+def _near_singular_model():
+    """Three flap modes, two zero-lag pressure loops: ``E`` is singular near 8.05 m/s, where
+    a complex pair of |λ| ~ 1e5 meets and one eigenvalue goes through infinity."""
+    sec, _ = reference_section()
+    shapes = tuple(cubic_flap(h) for h in (0.63, 0.71, 0.89))
+    fl = Flaps.from_mass_distribution(shapes, sec.b, (113.0, 566.0, 321.0), _density, 0.01)
+    ctrl = (
+        AngleOfAttack(A_alpha=1.25, eps_ctrl=-1.98, flap=2),
+        PressureDifference(A_dp=0.92, eps_p=0.81, flap=2),
+        PressureDifference(A_dp=0.14, eps_p=-0.59, flap=1),
+    )
+    return Model(sec, fl, controller=ctrl, t_half=(0.017, 0.0, 0.0))
+
+
+def test_near_singular_E_keeps_the_small_eigenvalues():
+    # 1e-9 from det E = 0, E⁻¹A has |λ_max| ~ 1e10 and its small eigenvalues are off by
+    # ~0.1 (the damping of the heave mode is 0.06): the engine's values against LAPACK's
+    # generalized eigenvalues of (A, E) (QZ), which do not suffer from a singular E
+    from scipy.linalg import eig
+
+    from aeroservo._assign import greedy_assignment
+    from aeroservo.analysis.stability import speed_problem
+
+    model = _near_singular_model()
+    r = stability(model, (1.0, 300.0), 50)
+    Us = next(c.U for c in r.crossings if c.kind == "singular")
+    prob = speed_problem(model)
+    q = Us * (1 + np.array([-1e-9, 1e-9, -1e-8, 1e-6]))
+    lam = cont._evaluate([cont._Eval(cont._Points(prob), q.copy())])[0][0]
+    E, A = prob.matrices(q)[:2]
+    for k in range(q.size):
+        # the structural, wake and controller modes (|λ| < 1e4); the pair near 2e5 is at an
+        # exceptional point, where both computations agree to about sqrt(eps) only
+        ref = eig(A[k], E[k], right=False)
+        ref = ref[np.abs(ref) < 1e4]
+        got = lam[k][np.abs(lam[k]) < 1e4]
+        assert got.size == ref.size
+        pair = greedy_assignment(np.abs(got[:, None] - ref[None, :]))
+        assert np.abs(got - ref[pair]).max() <= 1e-6 * np.abs(ref).max(), q[k]
+
+
+def test_singular_point_gives_the_same_crossings_on_any_grid():
+    model = _near_singular_model()
+    ref = model.section.b * model.section.omega_alpha
+    U_range = (0.05 * ref, 50.0 * ref)
+    fine = stability(model, U_range, 400).crossings
+    assert [c.kind for c in fine].count("singular") == 1
+    for n in range(5, 11):
+        got = stability(model, U_range, n).crossings
+        assert [c.kind for c in got] == [c.kind for c in fine], n
+        assert all(abs(a.U - b.U) <= 1e-8 * b.U for a, b in zip(got, fine)), n
+        assert disagreements(model, n) == 0, n

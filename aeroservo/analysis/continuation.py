@@ -93,7 +93,14 @@ __all__ = [
     "MAX_SPLIT",
     "NEWTON_SAFETY",
     "CHUNK",
+    "QZ_RATIO",
 ]
+
+#: Where the largest ``|λ|`` of ``E⁻¹A`` exceeds this many times the median (``E`` close to
+#: singular, an eigenvalue on its way through infinity) the eigenpairs are taken from the
+#: inverse form ``A⁻¹E`` instead: the small eigenvalues of ``E⁻¹A`` lose digits there like
+#: ``eps |λ_max|^(3/2)`` (docs/theory.md §5.5).
+QZ_RATIO = 1e4
 
 #: Default number of values of the starting grid (stability, sweeps and loci alike).
 DEFAULT_N = 100
@@ -184,6 +191,9 @@ class Problem:
     label : str
     state_names : sequence of str
         Names of the physical states (for the critical eigenvectors).
+    constant_E : bool
+        ``E`` does not depend on ``p`` (then ``E⁻¹A`` never approaches a singular ``E`` and
+        the generalized-eigenvalue path for near-singular values is never needed).
     """
 
     matrices: object
@@ -197,6 +207,7 @@ class Problem:
     unit: str = "m/s"
     label: str = ""
     state_names: tuple = ()
+    constant_E: bool = False
 
     def __post_init__(self):
         if not callable(self.matrices) or not callable(self.weights):
@@ -664,6 +675,7 @@ def _evaluate(requests):
                     for s in range(0, M.shape[0], CHUNK)
                 ]
             )
+        _near_singular(requests, members, lam, V, dl if d else None)
         finite = np.isfinite(lam).all(axis=1)
         start, ok, slices = 0, [], []
         for i, m, _ in members:
@@ -702,6 +714,60 @@ def _evaluate(requests):
                 dli = dl[sl] if d and r.derivatives else None
                 out[i] = (lp_[cut], Vp[cut], W[cut], labels[cut], dli)
     return out
+
+
+def _near_singular(requests, members, lam, V, dl):
+    """Replace, in place, the eigenpairs (and slopes) of the values where ``E`` is close
+    to singular (:data:`QZ_RATIO`) by those of the inverse form ``A⁻¹E`` (docs/theory.md
+    §5.5): the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept from it."""
+    if all(requests[i].pts.problem.constant_E for i, _, _ in members):
+        return
+    a = np.abs(lam)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        far_out = a > QZ_RATIO * np.median(a, axis=1, keepdims=True)
+    far = far_out.any(axis=1)
+    if not far.any():
+        return
+    start = 0
+    for i, m, _ in members:
+        sl = slice(start, start + m.shape[0])
+        start += m.shape[0]
+        prob = requests[i].pts.problem
+        rows = np.nonzero(far[sl])[0]
+        if prob.constant_E or not rows.size:
+            continue
+        at = sl.start + rows
+        try:
+            lq, Vq, dq = _inverse_form(prob, requests[i].p[rows], dl is not None)
+        except np.linalg.LinAlgError:  # A singular there too: keep E⁻¹A's values
+            continue
+        for k, j in enumerate(at):
+            big = np.nonzero(far_out[j])[0]  # E⁻¹A's far-out ones for A⁻¹E's smallest 1/λ
+            mine = np.argsort(-np.abs(lq[k]))[: big.size]
+            lq[k, mine] = lam[j, big]
+            if dl is not None:
+                dq[k, mine] = dl[j, big]
+        lam[at], V[at] = lq, Vq
+        if dl is not None:
+            dl[at] = dq
+
+
+def _inverse_form(problem, q, derivatives):
+    """Eigenpairs ``λ = 1/μ`` from ``N = A⁻¹E`` (``N v = μ v``, the same eigenvectors) at
+    values ``q``, and the slopes ``dλ = -dμ/μ²`` with ``dN = A⁻¹(E' - A'N)`` (T.119): an
+    eigenvalue on its way through infinity is a small ``μ``, and the others keep their
+    digits however singular ``E`` is."""
+    E, A = problem.matrices(q)[:2]
+    N = np.linalg.solve(A, E)
+    mu, V = np.linalg.eig(N)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = 1.0 / mu
+        dl = None
+        if derivatives:
+            dE, dA = problem.derivative(q)[:2]
+            dN = np.linalg.solve(A, dE - dA @ N)
+            dl = -_dlam_grid(mu, V, dN, not np.iscomplexobj(N)) / mu**2
+    return lam, V, dl
 
 
 def _judge_all(requests):

@@ -118,7 +118,15 @@ def speed_problem(model) -> Problem:
         unit="m/s",
         label=model.label,
         state_names=tuple(model.state_names),
+        constant_E=_constant_E(pencil),
     )
+
+
+def _constant_E(pencil):
+    """Whether the pencil's ``E`` is the same at every speed (no pressure controller with
+    the acceleration feed-through of a zero-lag loop)."""
+    res = getattr(pencil, "_resolvent", None)
+    return res is not None and res[2] is None
 
 
 #: The sign of ``Re λ`` is decided when ``|Re λ|`` exceeds this many ``eps ‖E⁻¹A‖``.
