@@ -741,6 +741,17 @@ def _near_singular(requests, members, lam, V, dl):
             lq, Vq, dq = _inverse_form(prob, requests[i].p[rows], dl is not None)
         except np.linalg.LinAlgError:  # A singular there too: keep E⁻¹A's values
             continue
+        # the better conditioned of the two forms: the smaller spread of |eigenvalue|
+        # (where A is close to singular as well, A⁻¹E has the far-out eigenvalue 1/λ)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            aq = np.abs(lq)
+            spread_N = np.median(aq, axis=1) / aq.min(axis=1)
+            spread_M = a[at].max(axis=1) / np.median(a[at], axis=1)
+        better = spread_N < spread_M
+        if not better.any():
+            continue
+        rows, at, lq, Vq = rows[better], at[better], lq[better], Vq[better]
+        dq = None if dq is None else dq[better]
         for k, j in enumerate(at):
             big = np.nonzero(far_out[j])[0]  # E⁻¹A's far-out ones for A⁻¹E's smallest 1/λ
             mine = np.argsort(-np.abs(lq[k]))[: big.size]
