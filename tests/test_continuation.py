@@ -368,3 +368,28 @@ def test_singular_point_gives_the_same_crossings_on_any_grid():
         assert [c.kind for c in got] == [c.kind for c in fine], n
         assert all(abs(a.U - b.U) <= 1e-8 * b.U for a, b in zip(got, fine)), n
         assert disagreements(model, n) == 0, n
+
+
+def test_sign_changes_at_rounding_level_are_warned():
+    # two almost equal flap modes (hinges 2e-4 apart): E is ill-conditioned at every speed,
+    # and where A turns singular too (near 1321 m/s) Re λ changes sign hundreds of times
+    # within 1e-6 m/s. The tool says the model is degenerate, and that those are not
+    # stability changes it can resolve.
+    sec, _ = reference_section()
+    shapes = (cubic_flap(0.7368), cubic_flap(0.7370))
+    fl = Flaps.from_mass_distribution(shapes, sec.b, (120.25, 456.32), _density, 0.01)
+    ctrl = (
+        AngleOfAttack(A_alpha=0.847, eps_ctrl=0.998, flap=0),
+        HeavePD(A_y=-959.6, B_y=-12.93, flap=1),
+        PressureDifference(A_dp=0.715, eps_p=0.769, flap=1),
+    )
+    model = Model(sec, fl, controller=ctrl, t_half=(0.0147, 0.0106))
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        stability(model, (1.571, 1571.0), 7)
+    kinds = {w.category for w in rec}
+    assert DegenerateModelWarning in kinds
+    assert any(
+        issubclass(w.category, UnresolvedCrossingWarning) and "sign changes of Re" in str(w.message)
+        for w in rec
+    )

@@ -94,6 +94,7 @@ __all__ = [
     "NEWTON_SAFETY",
     "CHUNK",
     "QZ_RATIO",
+    "CLUSTER_MAX",
 ]
 
 #: Where the largest ``|λ|`` of ``E⁻¹A`` exceeds this many times the median (``E`` close to
@@ -117,6 +118,8 @@ CHORD_MAX = 0.1
 NEAR_FACTOR = 2.0
 #: Rounds of subdivision, new values in all, and Newton/regula falsi iterations: bounds.
 MAX_ROUNDS, MAX_NEW_POINTS, MAX_ITERATIONS = 80, 20_000, 60
+#: More sign changes than this within 1e-6 relative of each other are warned about.
+CLUSTER_MAX = 8
 #: A Newton step is accepted without evaluating its result when this many times the
 #: predicted error ``K s²`` is within the tolerance.
 NEWTON_SAFETY = 4.0
@@ -1309,6 +1312,7 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
     crossings = yield from _refine(
         problem, pts, P, L, LAB, PERM, branch_of, cand, xtol_rel, stacklevel
     )
+    _warn_clusters(problem, crossings, stacklevel)
     count = unstable_count(L)
     intervals = yield from _intervals(pts, P, count, crossings, range_)
     start = []
@@ -1333,6 +1337,28 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
         state_names=tuple(problem.state_names),
         evaluations=pts.evaluations,
     )
+
+
+def _warn_clusters(problem, crossings, stacklevel):
+    """Warn where more than :data:`CLUSTER_MAX` sign changes fall within 1e-6 relative of
+    each other: eigenvalues at the rounding of the eigenproblem (a model whose ``E`` and
+    ``A`` are both close to singular there), not stability changes one can trust."""
+    vals = [c.value for c in crossings]
+    i = 0
+    while i < len(vals):
+        j = i
+        while j + 1 < len(vals) and vals[j + 1] - vals[j] <= 1e-6 * abs(vals[j + 1]):
+            j += 1
+        if j - i + 1 > CLUSTER_MAX:
+            warnings.warn(
+                f"{problem.label}: {j - i + 1} sign changes of Re λ between "
+                f"{problem.parameter} = {vals[i]:.9g} and {vals[j]:.9g}: the eigenvalues "
+                "there are at the rounding of the eigenproblem; the stability there is "
+                "uncertain",
+                UnresolvedCrossingWarning,
+                stacklevel=stacklevel + 1,
+            )
+        i = j + 1
 
 
 def _normalise(v, w_keep, keep):
