@@ -393,3 +393,28 @@ def test_sign_changes_at_rounding_level_are_warned():
         issubclass(w.category, UnresolvedCrossingWarning) and "sign changes of Re" in str(w.message)
         for w in rec
     )
+
+
+def test_a_crossing_cell_that_hides_two_more_is_subdivided():
+    # near 90 m/s a complex pair becomes real, one of the two dips into the stable half
+    # plane for 2.6 m/s and comes back, and the pair, complex again, regains damping at
+    # 93.0 m/s: one sign change between the ends of a cell, three inside. The bent path
+    # (tangents far from the chord) puts the cell in doubt, on every grid.
+    sec, _ = reference_section()
+    shapes = tuple(cubic_flap(h) for h in (0.7071, 0.7129, 0.8106))
+    fl = Flaps.from_mass_distribution(shapes, sec.b, (360.5, 153.4, 484.8), _density, 0.01)
+    ctrl = (
+        HeavePD(A_y=-110.9, B_y=-38.5, flap=2),
+        AngleOfAttack(A_alpha=1.465, eps_ctrl=-1.027, flap=1),
+        PressureDifference(A_dp=0.849, eps_p=0.775, flap=1),
+    )
+    model = Model(sec, fl, controller=ctrl, t_half=(0.0159, 0.0131, 0.0146))
+    ref = model.section.b * model.section.omega_alpha
+    U_range = (0.05 * ref, 50.0 * ref)
+    fine = stability(model, U_range, 400).crossings
+    assert [c.kind for c in fine][1:3] == ["divergence", "divergence"]
+    for n in range(5, 11):
+        got = stability(model, U_range, n).crossings
+        assert [c.kind for c in got] == [c.kind for c in fine], n
+        assert all(abs(a.U - b.U) <= 1e-8 * b.U for a, b in zip(got, fine)), n
+        assert disagreements(model, n) == 0, n

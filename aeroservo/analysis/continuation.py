@@ -48,7 +48,10 @@ a great circle of the sphere; the chordal distance of ``z`` from its plane is
   boundary: ``min(h(z_a), h(z_b)) ≥`` :data:`NEAR_FACTOR` ``· χ(z_a, z_b)`` (a branch
   that moves by more than its distance from the axis could cross it and come back
   inside the cell; branches neutral at both ends, ``|Re λ| ≤`` :data:`NEUTRAL_TOL`
-  ``|λ|``, are exempt).
+  ``|λ|``, are exempt);
+* every branch that does change sign has end tangents (the Hermite data) within
+  :data:`FLIP_BEND` chords of its chord: a path bent away from it (through an exceptional
+  point) may change sign three times inside.
 
 So a narrow stable band or a pair of crossings inside one grid cell is found whatever the
 starting grid; the answers do not depend on ``n`` or on the range beyond the tolerance.
@@ -95,6 +98,7 @@ __all__ = [
     "CHUNK",
     "QZ_RATIO",
     "CLUSTER_MAX",
+    "FLIP_BEND",
 ]
 
 #: Where the largest ``|λ|`` of ``E⁻¹A`` exceeds this many times the median (``E`` close to
@@ -118,6 +122,9 @@ CHORD_MAX = 0.1
 NEAR_FACTOR = 2.0
 #: Rounds of subdivision, new values in all, and Newton/regula falsi iterations: bounds.
 MAX_ROUNDS, MAX_NEW_POINTS, MAX_ITERATIONS = 80, 20_000, 60
+#: A branch that changes sign in a cell is in doubt when its tangents depart from the
+#: chord by more than this many chords (it may change sign three times inside).
+FLIP_BEND = 2.0
 #: More sign changes than this within 1e-6 relative of each other are warned about.
 CLUSTER_MAX = 8
 #: A Newton step is accepted without evaluating its result when this many times the
@@ -978,6 +985,12 @@ def _judge(problem, pa, pb, la, lb, Wa, Wb, dla, dlb):
             dev = np.maximum(np.abs(ta2 - step), np.abs(tb2 - step))
             dist = np.minimum(np.abs(a2.real), np.abs(b2.real))
             need = np.where(~flip & ~neutral, NEAR_FACTOR * dev / dist, 0.0)
+            # a branch that changes sign once between the ends may change it three times
+            # inside if its path bends away from the chord (through an exceptional point,
+            # where a pair becomes real and one of them dips back): its tangents then
+            # depart from the chord by more than FLIP_BEND chords
+            bent = flip & (dev > FLIP_BEND * np.abs(step))
+            need = np.where(bent, 2.0, need)
         need = np.where(np.isnan(need), 2.0, np.minimum(need, float(MAX_SPLIT)))
         near = need > 1
     # (the eigenvalues as a set vary continuously: an ambiguous eigenvector match only
