@@ -3,9 +3,11 @@
 :func:`aeroservo.paper.studies.controllers` (5 controllers x 91 ratios = 455 models and the
 rigid airfoil's line, 100-speed grid, boundaries to 1e-4 m/s) serially, with timers around
 the pieces of each model's analysis: the engine
-(:func:`aeroservo.analysis.continuation.continuation` as called by
-:func:`~aeroservo.analysis.stability.stability`), the degeneracy checks (which fit the
-model's pencil), the resolvability check, the model's construction.  Prints the total per
+(:func:`aeroservo.analysis.continuation.continuation_many` as called by
+:func:`~aeroservo.analysis.stability.stability_many`), the degeneracy checks (their
+stacked pencil-vs-descriptor part, which also fits the models' pencils, and the warnings),
+the resolvability check at the lowest speed, the speed problems, the model's
+construction.  Prints the total per
 model and each piece in microseconds per model, best of 5 warm runs, and the share of the
 run outside the engine.
 
@@ -18,7 +20,6 @@ import collections
 import time
 
 import aeroservo.analysis.stability as st
-import aeroservo.model.diagnostics as dg
 import aeroservo.paper.studies as studies
 from aeroservo.paper.studies import CONTROLLERS, controllers
 
@@ -40,11 +41,12 @@ def _timed(module, name, key):
 
 
 def main():
-    _timed(st, "continuation", "engine (continuation)")
-    _timed(st, "warn_degeneracies", "degeneracy checks (incl. the pencil's fit)")
-    _timed(st, "_check_resolvable", "resolvability check")
+    _timed(st, "continuation_many", "engine (continuation)")
+    _timed(st, "prefetch_speed_reasons", "degeneracy checks, stacked, with the pencil fit")
+    _timed(st, "warn_degeneracies", "degeneracy checks, the rest and the warnings")
+    _timed(st, "_lowest_speed_eigenvalues", "resolvability check: eigenvalues at U_min")
+    _timed(st, "_check_resolvable", "resolvability check: the test")
     _timed(st, "speed_problem", "speed problem")
-    _timed(dg, "_pencil_reasons", "  of which pencil fit + pencil-vs-descriptor")
     _timed(studies, "reference_model", "model construction (reference_model)")
 
     def run():

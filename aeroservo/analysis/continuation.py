@@ -96,7 +96,7 @@ __all__ = [
     "MAX_SPLIT",
     "NEWTON_SAFETY",
     "CHUNK",
-    "QZ_RATIO",
+    "FAR_OUT_RATIO",
     "CLUSTER_MAX",
     "FLIP_BEND",
 ]
@@ -105,7 +105,7 @@ __all__ = [
 #: singular, an eigenvalue on its way through infinity) the eigenpairs are taken from the
 #: inverse form ``A⁻¹E`` instead: the small eigenvalues of ``E⁻¹A`` lose digits there like
 #: ``eps |λ_max|^(3/2)`` (docs/theory.md §5.5).
-QZ_RATIO = 1e4
+FAR_OUT_RATIO = 1e4
 
 #: Default number of values of the starting grid (stability, sweeps and loci alike).
 DEFAULT_N = 100
@@ -203,7 +203,7 @@ class Problem:
         Names of the physical states (for the critical eigenvectors).
     constant_E : bool
         ``E`` does not depend on ``p`` (then ``E⁻¹A`` never approaches a singular ``E`` and
-        the generalized-eigenvalue path for near-singular values is never needed).
+        the inverse form for near-singular values is never needed).
     """
 
     matrices: object
@@ -685,12 +685,12 @@ def _evaluate(requests):
                     for s in range(0, M.shape[0], CHUNK)
                 ]
             )
-        _near_singular(requests, members, lam, V, dl if d else None)
+        bounds = np.cumsum([0] + [m.shape[0] for _, m, _ in members])
+        member_rows = [(i, slice(lo, hi)) for (i, _, _), lo, hi in zip(members, bounds, bounds[1:])]
+        _near_singular(requests, member_rows, lam, V, dl if d else None)
         finite = np.isfinite(lam).all(axis=1)
-        start, ok, slices = 0, [], []
-        for i, m, _ in members:
-            sl = slice(start, start + m.shape[0])
-            start += m.shape[0]
+        ok, slices = [], []
+        for i, sl in member_rows:
             r = requests[i]
             if not finite[sl].all():
                 prob = r.pts.problem
@@ -726,22 +726,21 @@ def _evaluate(requests):
     return out
 
 
-def _near_singular(requests, members, lam, V, dl):
+def _near_singular(requests, member_rows, lam, V, dl):
     """Replace, in place, the eigenpairs (and slopes) of the values where ``E`` is close
-    to singular (:data:`QZ_RATIO`) by those of the inverse form ``A⁻¹E`` (docs/theory.md
-    §5.5): the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept from it."""
-    if all(requests[i].pts.problem.constant_E for i, _, _ in members):
+    to singular (:data:`FAR_OUT_RATIO`) by those of the inverse form ``A⁻¹E``
+    (docs/theory.md §5.5): the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept
+    from it.  ``member_rows``: ``(request index, rows of lam)`` of each request."""
+    if all(requests[i].pts.problem.constant_E for i, _ in member_rows):
         return
     a = np.abs(lam)
+    med = np.median(a, axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
-        far_out = a > QZ_RATIO * np.median(a, axis=1, keepdims=True)
+        far_out = a > FAR_OUT_RATIO * med[:, None]
     far = far_out.any(axis=1)
     if not far.any():
         return
-    start = 0
-    for i, m, _ in members:
-        sl = slice(start, start + m.shape[0])
-        start += m.shape[0]
+    for i, sl in member_rows:
         prob = requests[i].pts.problem
         rows = np.nonzero(far[sl])[0]
         if prob.constant_E or not rows.size:
@@ -756,7 +755,7 @@ def _near_singular(requests, members, lam, V, dl):
         with np.errstate(invalid="ignore", divide="ignore"):
             aq = np.abs(lq)
             spread_N = np.median(aq, axis=1) / aq.min(axis=1)
-            spread_M = a[at].max(axis=1) / np.median(a[at], axis=1)
+            spread_M = a[at].max(axis=1) / med[at]
         better = spread_N < spread_M
         if not better.any():
             continue
@@ -1280,10 +1279,11 @@ def _continue(problem, grid, xtol_rel, range_, stacklevel):
     # the new values sorted together; each cell's permutation and sign changes come from
     # the grid scan or from its leaf.
     if new_points:
-        order = np.argsort(cat([grid, S.p[S.n_kept :]]), kind="stable")
+        values = cat([grid, S.p[S.n_kept :]])
+        order = np.argsort(values, kind="stable")
         pos = np.empty(order.size, dtype=np.intp)
         pos[order] = np.arange(order.size)
-        P = cat([grid, S.p[S.n_kept :]])[order]
+        P = values[order]
         L = cat([lam_g, S.lam[S.n_kept :]])[order]
         LAB = cat([lab_g, S.lab[S.n_kept :]])[order]
         PERM = np.empty((P.size - 1, lam_g.shape[1]), dtype=np.intp)

@@ -45,6 +45,7 @@ from .continuation import (
     Problem,
     StabilityResult,
     StableInterval,
+    _operator,
     check_grid_size,
     continuation_many,
 )
@@ -118,31 +119,24 @@ def speed_problem(model) -> Problem:
         unit="m/s",
         label=model.label,
         state_names=tuple(model.state_names),
-        constant_E=_constant_E(pencil),
+        constant_E=bool(getattr(pencil, "constant_E", False)),
     )
-
-
-def _constant_E(pencil):
-    """Whether the pencil's ``E`` is the same at every speed (no pressure controller with
-    the acceleration feed-through of a zero-lag loop)."""
-    res = getattr(pencil, "_resolvent", None)
-    return res is not None and res[2] is None
 
 
 #: The sign of ``Re λ`` is decided when ``|Re λ|`` exceeds this many ``eps ‖E⁻¹A‖``.
 ROUNDING_MARGIN = 1.0
 
 
-def _check_resolvable(model, U_min, lam=None):
+def _check_resolvable(model, U_min, lowest):
     """Refuse a lowest speed where the sign of ``Re λ`` is below rounding.
 
     The aerodynamic damping of the structural modes vanishes with ``U0`` while terms like
     the AoA sensor's ``ẏ/U0`` grow, so below some speed every ``Re λ`` of a lightly damped
     mode is smaller than the rounding of the eigenvalues (``eps ‖E⁻¹A‖``): stability has
-    no numerical meaning there.  ``lam``: ``(eigenvalues, ‖E⁻¹A‖)`` at ``U_min`` if known
+    no numerical meaning there.  ``lowest``: ``(eigenvalues, ‖E⁻¹A‖)`` at ``U_min``
     (:func:`_lowest_speed_eigenvalues`).
     """
-    lam, norm = lam or _lowest_speed_eigenvalues([model], [U_min])[0]
+    lam, norm = lowest
     noise = ROUNDING_MARGIN * np.finfo(float).eps * norm
     bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
     if bad.any():
@@ -154,17 +148,10 @@ def _check_resolvable(model, U_min, lam=None):
         )
 
 
-def _lowest_speed_eigenvalues(models, U_mins):
-    """``(eigenvalues, ‖E⁻¹A‖)`` of each model at its ``U_min``: one eigenvalue call for
-    all the models whose matrices have one size."""
-    mats = []
-    for model, U_min in zip(models, U_mins):
-        pencil = _pencil(model)
-        if hasattr(pencil, "operator"):
-            mats.append(pencil.operator(np.array([U_min]))[0][0])
-        else:
-            E, A = pencil(np.array([U_min]))[:2]
-            mats.append(np.linalg.solve(E[0], A[0]))
+def _lowest_speed_eigenvalues(problems, U_mins):
+    """``(eigenvalues, ‖E⁻¹A‖)`` of each speed problem at its ``U_min``: one eigenvalue
+    call for all the problems whose matrices have one size."""
+    mats = [_operator(p, np.array([U_min]), False)[0][0] for p, U_min in zip(problems, U_mins)]
     out = [None] * len(mats)
     by_size = {}
     for i, M in enumerate(mats):
@@ -281,13 +268,14 @@ def stability_many(
         ranges.append(rng)
     # the checks of all the models in stacked calls, then their warnings and errors in order
     prefetch_speed_reasons(models, ranges)
-    lowest = _lowest_speed_eigenvalues(models, [r[0] for r in ranges])
-    for model, rng, lam in zip(models, ranges, lowest):
+    problems = [speed_problem(m) for m in models]
+    lowest = _lowest_speed_eigenvalues(problems, [r[0] for r in ranges])
+    for model, rng, low in zip(models, ranges, lowest):
         if isinstance(model, Model):  # say where the theory has no meaning (§5)
             warn_degeneracies(model, rng, stacklevel=stacklevel)
-        _check_resolvable(model, rng[0], lam)
+        _check_resolvable(model, rng[0], low)
     results = continuation_many(
-        [speed_problem(m) for m in models],
+        problems,
         grids,
         xtol_rel=xtol_rel,
         ranges=ranges,

@@ -222,6 +222,13 @@ class LaurentPencil:
                 dM[far] = dMf
         return M, dM
 
+    @property
+    def constant_E(self) -> bool:
+        """Whether ``E`` is the same at every speed (no acceleration feed-through of a
+        zero-lag pressure loop): then :meth:`operator` is one matrix product."""
+        res = self._resolvent
+        return res is not None and res[2] is None
+
     #: Largest ``|N Z|`` of the low-rank update of :meth:`operator` (above it, the
     #: update's cancellation would cost digits: the speed is factorized directly).
     WOODBURY_MAX = 10.0
