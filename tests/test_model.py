@@ -221,17 +221,9 @@ def _two_modes():
 
 
 def _three_modes():
-    from aeroservo.model.section import Flaps
-    from aeroservo.model.shapes import FunctionShape, PolynomialShape, cubic_flap
+    from test_multimode import three_modes  # the three-mode section of those tests
 
-    sec, _ = reference_section()
-    shapes = (
-        cubic_flap(0.6),
-        PolynomialShape(0.85, (0.0, 0.0, -0.3)),
-        FunctionShape(0.7, lambda e: -(np.sin(np.pi * (e - 0.7)) ** 2), unit="user"),
-    )
-    rho = lambda e: 2.0 + 0.5 * np.asarray(e)
-    return Model(sec, Flaps.from_mass_distribution(shapes, sec.b, (300.0, 500.0, 700.0), rho, 0.01))
+    return Model(*three_modes())
 
 
 MIMO = {
