@@ -11,6 +11,10 @@
     eigenpairs, their slopes ``dλ/dU`` (T.119), the weighted vectors and labels, the cell
     tests (MAC matching, continuability), and the rest (subdivision, refinement,
     bookkeeping: the sweep minus the four).
+(d) The lower bound of any sweep that tracks by MAC and refines with ``dλ/dU``: the grid's
+    eigenpairs, their slopes and the MAC products of consecutive speeds, each one batched
+    call, with nothing else (no matching, tests, subdivision, refinement or result), as a
+    multiple of the floor, and what a 1.3× aim leaves for everything else, in µs.
 
 Best of 5 runs each, in this process; the ratios are what to quote.
 
@@ -104,6 +108,27 @@ def breakdown(n):
         )
 
 
+def bound(n):
+    U = np.linspace(*U_RANGE, n)
+    print()
+    print(f"(d) lower bound of a MAC-tracking sweep with slopes, n = {n}")
+    print(f"{'configuration':<10} {'bound/floor':>11} {'left by 1.3x [us]':>18}")
+    for name in CONFIGURATIONS:
+        prob = speed_problem(reference_model(name))
+
+        def minimal():
+            M, dM = prob.operator(U, True)
+            lam, V = np.linalg.eig(M)
+            C._dlam_grid(lam, V, dM)
+            G = np.matmul(np.swapaxes(V[:-1].conj(), 1, 2), V[1:])
+            return G.real**2 + G.imag**2
+
+        f = floor(reference_model(name), U)
+        t = best_of(minimal)[0]
+        print(f"{name:<10} {t / f:11.2f} {(1.3 * f - t) * 1e6:18.0f}")
+
+
 if __name__ == "__main__":
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
     breakdown(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
+    bound(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
