@@ -2,8 +2,8 @@
 
 Independent sources: closed forms of synthetic pencils (a stable band of known width
 inside one grid cell, an eigenvalue through infinity at a known parameter value); the
-number of eigenvalues with ``Re λ > 0`` computed directly (``numpy.linalg.eigvals``) on a
-dense grid, against the crossings found from coarse grids; the published limits of the
+number of eigenvalues with ``Re λ > 0`` of the descriptor pencil ``(A, E)`` computed directly
+(LAPACK's QZ, scipy) on a dense grid, against the crossings found from coarse grids; the published limits of the
 reference section (docs/theory.md §10) for the grid-independence and wide-range checks;
 the residual ``(A - λE) v`` of the critical eigenvectors.
 """
@@ -279,21 +279,42 @@ def random_models(rng, count, kinds=(0, 1, 2)):
     return out
 
 
+def direct_eigenvalues(model, U):
+    """The eigenvalues of the descriptor pencil ``(A, E)`` at each speed by LAPACK's QZ
+    (scipy), which needs neither ``E⁻¹`` nor the speed pencil: a second formulation, exact
+    to rounding where ``E`` is close to singular too.  Returns the eigenvalues ``(k, n)``
+    (NaN where infinite) and, per speed, whether one of them is infinite within rounding
+    (``|β| ≤ 100 n eps max|β|``: ``E`` singular to working precision, the sign of that
+    eigenvalue undetermined)."""
+    from scipy.linalg import eigvals
+
+    E, A = model.descriptor(np.asarray(U, dtype=float))[:2]
+    ab = [eigvals(a, e, homogeneous_eigvals=True) for a, e in zip(A, E)]
+    alpha, beta = np.array([x[0] for x in ab]), np.array([x[1] for x in ab])
+    tiny = (
+        np.abs(beta)
+        <= 100 * beta.shape[1] * np.finfo(float).eps * np.abs(beta).max(axis=1)[:, None]
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = np.where(tiny, np.nan, alpha / np.where(tiny, 1.0, beta))
+    return lam, tiny.any(axis=1)
+
+
 def disagreements(model, n, dense=400):
     """Dense-grid points where the unstable count differs from the coarse-grid answer."""
     ref = model.section.b * model.section.omega_alpha
     U_range = (0.05 * ref, 50.0 * ref)
     r = stability(model, U_range, n)
     U = np.geomspace(*U_range, dense)
-    direct = cont.unstable_count(eigenvalues(model, U))
+    lam, at_infinity = direct_eigenvalues(model, U)
+    direct = cont.unstable_count(lam)
     pred = np.full(U.size, cont.unstable_count(r.eigenvalues[:1])[0])
     for c in r.crossings:
         pred[U > c.U] += c.direction * (2 if c.kind == "flutter" else 1)
     near = np.zeros(U.size, dtype=bool)
     for c in r.crossings:
         near |= np.abs(U - c.U) <= 1e-6 * c.U
-    lam = eigenvalues(model, U)
-    near |= np.any(np.abs(lam.real) <= 1e-9 * np.abs(lam), axis=1)
+    near |= np.any(np.abs(lam.real) <= 1e-9 * np.abs(lam), axis=1) | at_infinity
     return int(np.sum((pred != direct) & ~near))
 
 
@@ -393,6 +414,62 @@ def test_sign_changes_at_rounding_level_are_warned():
         issubclass(w.category, UnresolvedCrossingWarning) and "sign changes of Re" in str(w.message)
         for w in rec
     )
+
+
+def test_ill_conditioned_mass_is_resolved_by_the_inverse_form():
+    # three almost equal flap modes (hinges within 2e-3): the mass matrix E is constant
+    # and near singular (cond ~1e18), E⁻¹A has |λ_max| ~ 1e12, and its small eigenvalues
+    # are off by up to 1e-4 at the lowest speed. The engine takes them from A⁻¹E there,
+    # so the lowest speed is not refused as below rounding (as it was while the check
+    # used eps‖E⁻¹A‖ ~ 80 1/s). Its eigenvalues there against the exact ones of the
+    # descriptor's (A, E) (mpmath, 60 digits), and its stable speeds against LAPACK's QZ
+    # on (A, E) at 300 speeds, a second formulation that needs no E⁻¹.
+    mp = pytest.importorskip("mpmath")
+    from aeroservo._assign import greedy_assignment
+
+    sec, _ = reference_section()
+    shapes = tuple(cubic_flap(h) for h in (0.7075, 0.7089, 0.7095))
+    fl = Flaps.from_mass_distribution(shapes, sec.b, (411.4, 530.7, 387.3), _density, 0.01)
+    ctrl = AngleOfAttack(A_alpha=1.167, eps_ctrl=0.719, flap=0)
+    model = Model(sec, fl, controller=ctrl, t_half=(0.0, 0.0, 0.0098))
+    ref = sec.b * sec.omega_alpha
+    U_range = (0.05 * ref, 50.0 * ref)
+    E, A = (x[0] for x in model.descriptor([U_range[0]])[:2])
+    assert np.linalg.cond(E) > 1e15
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DegenerateModelWarning)  # cond E, said once more
+        fine = stability(model, U_range, 400)
+        coarse = {n: stability(model, U_range, n) for n in (5, 8)}
+    mp.mp.dps = 60
+    exact = mp.eig(
+        mp.inverse(mp.matrix(E.tolist())) * mp.matrix(A.tolist()), left=False, right=False
+    )
+    exact = np.array([complex(x) for x in exact])
+    exact = exact[np.abs(exact) < 1e6]  # all but the one near 7e11, off by 1e-5 relative
+    got = fine.eigenvalues[0][np.abs(fine.eigenvalues[0]) < 1e6]
+    err = np.abs(got - exact[greedy_assignment(np.abs(got[:, None] - exact[None, :]))])
+    slow = np.abs(got) < 1e3  # the structural, wake and controller modes
+    assert err[slow].max() <= 1e-10 * np.abs(got[slow]).max()
+    assert (err <= 1e-8 * np.abs(got)).all()  # the fast ones, to about eps ‖A⁻¹E‖ |λ|²
+    for r in coarse.values():
+        assert [c.kind for c in r.crossings] == [c.kind for c in fine.crossings]
+        assert all(abs(a.U - b.U) <= 1e-6 * b.U for a, b in zip(r.crossings, fine.crossings))
+    U = np.geomspace(*U_range, 300)
+    stable = np.zeros(U.size, dtype=bool)
+    for iv in fine.stable_intervals:
+        stable |= (U >= iv.lo) & (U <= iv.hi)
+    lam, at_infinity = direct_eigenvalues(model, U)  # (QZ's far-out one: infinite at some)
+    ok = ~at_infinity
+    assert stable[ok].any() and not stable[ok].all()
+    assert np.array_equal(stable[ok], cont.unstable_count(lam[ok]) == 0)
+    # and where QZ cannot say (up to 90 m/s), the 60-digit eigenvalues at four speeds
+    for u in (20.0, 40.0, 60.0, 80.0):
+        E, A = (x[0] for x in model.descriptor([u])[:2])
+        ex = mp.eig(
+            mp.inverse(mp.matrix(E.tolist())) * mp.matrix(A.tolist()), left=False, right=False
+        )
+        inside = any(iv.lo <= u <= iv.hi for iv in fine.stable_intervals)
+        assert inside == (cont.unstable_count(np.array([complex(x) for x in ex]))[0] == 0), u
 
 
 def test_a_crossing_cell_that_hides_two_more_is_subdivided():

@@ -265,9 +265,12 @@ def test_tiny_chord_is_named():
 
     sec, flap = reference_section()
     m = Model(replace(sec, b=1e-6), flap)
-    with pytest.warns(DegenerateModelWarning, match="vanishing chord") as rec:
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
         reasons = warn_degeneracies(m, (1.0, 300.0))
-    assert len(rec) == len(reasons) >= 2
+    assert all(w.category is DegenerateModelWarning for w in rec)
+    assert len(rec) == len(reasons) >= 2  # one warning per reason
+    assert "vanishing chord" in reasons[0]
     assert any("ill-conditioned pencil" in r for r in reasons)
 
 
@@ -294,10 +297,15 @@ def test_tuning_warns_on_degenerate_input(speed, omega_ratio):
     from aeroservo.analysis.tuning import ultimate_gain
 
     # The reason is warned before any computing; a refusal (ValueError) after it is as good
-    # as a meaningless number flagged.
-    with pytest.warns(DegenerateModelWarning, match="reduced frequency"):
+    # as a meaningless number flagged (at 1e-6 m/s the gain locus also says that it could
+    # not follow the eigenvalues, and that K_u is not confirmed).
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
         with contextlib.suppress(ValueError):
             ultimate_gain(reference_model("dp_08", omega_ratio=omega_ratio), speed)
+    assert rec[0].category is DegenerateModelWarning
+    assert "reduced frequency" in str(rec[0].message)
+    assert all(w.category in (DegenerateModelWarning, UnresolvedCrossingWarning) for w in rec)
 
 
 def test_tuning_is_quiet_at_the_reference_point():

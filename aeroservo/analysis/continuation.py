@@ -77,6 +77,7 @@ __all__ = [
     "StabilityResult",
     "continuation",
     "continuation_many",
+    "eigenvalues_with_rounding",
     "check_xtol_rel",
     "first_crossing",
     "upper_limit",
@@ -201,9 +202,6 @@ class Problem:
     label : str
     state_names : sequence of str
         Names of the physical states (for the critical eigenvectors).
-    constant_E : bool
-        ``E`` does not depend on ``p`` (then ``E⁻¹A`` never approaches a singular ``E`` and
-        the inverse form for near-singular values is never needed).
     """
 
     matrices: object
@@ -217,7 +215,6 @@ class Problem:
     unit: str = "m/s"
     label: str = ""
     state_names: tuple = ()
-    constant_E: bool = False
 
     def __post_init__(self):
         if not callable(self.matrices) or not callable(self.weights):
@@ -726,15 +723,28 @@ def _evaluate(requests):
     return out
 
 
-def _near_singular(requests, member_rows, lam, V, dl):
+def _median_rows(a):
+    """``np.median(a, axis=1)`` of a real 2-D array by one sort (the same values, NaN for a
+    row with NaN), without numpy's generic reduction machinery."""
+    n = a.shape[1]
+    s = np.sort(a, axis=1)
+    med = s[:, n // 2] if n % 2 else 0.5 * (s[:, n // 2 - 1] + s[:, n // 2])
+    nan = np.isnan(s[:, -1])
+    return np.where(nan, np.nan, med) if nan.any() else med
+
+
+def _near_singular(requests, member_rows, lam, V, dl, forms=None):
     """Replace, in place, the eigenpairs (and slopes) of the values where ``E`` is close
     to singular (:data:`FAR_OUT_RATIO`) by those of the inverse form ``A⁻¹E``
     (docs/theory.md §5.5): the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept
-    from it.  ``member_rows``: ``(request index, rows of lam)`` of each request."""
-    if all(requests[i].pts.problem.constant_E for i, _ in member_rows):
-        return
+    from it.  ``member_rows``: ``(request index, rows of lam)`` of each request.
+
+    ``forms``, if given, a pair ``(from_N, norm_N)`` of arrays ``(rows, n)`` of False and
+    ``(rows,)`` of NaN, filled where an eigenvalue is taken from ``N = A⁻¹E`` (with the
+    Frobenius norm of that ``N``): what the rounding of each eigenvalue is.
+    """
     a = np.abs(lam)
-    med = np.median(a, axis=1)
+    med = _median_rows(a)
     with np.errstate(invalid="ignore", divide="ignore"):
         far_out = a > FAR_OUT_RATIO * med[:, None]
     far = far_out.any(axis=1)
@@ -743,23 +753,23 @@ def _near_singular(requests, member_rows, lam, V, dl):
     for i, sl in member_rows:
         prob = requests[i].pts.problem
         rows = np.nonzero(far[sl])[0]
-        if prob.constant_E or not rows.size:
+        if not rows.size:
             continue
         at = sl.start + rows
         try:
-            lq, Vq, dq = _inverse_form(prob, requests[i].p[rows], dl is not None)
+            lq, Vq, dq, nN = _inverse_form(prob, requests[i].p[rows], dl is not None)
         except np.linalg.LinAlgError:  # A singular there too: keep E⁻¹A's values
             continue
         # the better conditioned of the two forms: the smaller spread of |eigenvalue|
         # (where A is close to singular as well, A⁻¹E has the far-out eigenvalue 1/λ)
         with np.errstate(invalid="ignore", divide="ignore"):
             aq = np.abs(lq)
-            spread_N = np.median(aq, axis=1) / aq.min(axis=1)
+            spread_N = _median_rows(aq) / aq.min(axis=1)
             spread_M = a[at].max(axis=1) / med[at]
         better = spread_N < spread_M
         if not better.any():
             continue
-        rows, at, lq, Vq = rows[better], at[better], lq[better], Vq[better]
+        rows, at, lq, Vq, nN = rows[better], at[better], lq[better], Vq[better], nN[better]
         dq = None if dq is None else dq[better]
         for k, j in enumerate(at):
             big = np.nonzero(far_out[j])[0]  # E⁻¹A's far-out ones for A⁻¹E's smallest 1/λ
@@ -767,6 +777,10 @@ def _near_singular(requests, member_rows, lam, V, dl):
             lq[k, mine] = lam[j, big]
             if dl is not None:
                 dq[k, mine] = dl[j, big]
+            if forms is not None:
+                forms[0][j] = True
+                forms[0][j, mine] = False
+                forms[1][j] = nN[k]
         lam[at], V[at] = lq, Vq
         if dl is not None:
             dl[at] = dq
@@ -774,9 +788,9 @@ def _near_singular(requests, member_rows, lam, V, dl):
 
 def _inverse_form(problem, q, derivatives):
     """Eigenpairs ``λ = 1/μ`` from ``N = A⁻¹E`` (``N v = μ v``, the same eigenvectors) at
-    values ``q``, and the slopes ``dλ = -dμ/μ²`` with ``dN = A⁻¹(E' - A'N)`` (T.119): an
-    eigenvalue on its way through infinity is a small ``μ``, and the others keep their
-    digits however singular ``E`` is."""
+    values ``q``, the slopes ``dλ = -dμ/μ²`` with ``dN = A⁻¹(E' - A'N)`` (T.119), and the
+    Frobenius norm of each ``N``: an eigenvalue on its way through infinity is a small
+    ``μ``, and the others keep their digits however singular ``E`` is."""
     E, A = problem.matrices(q)[:2]
     N = np.linalg.solve(A, E)
     mu, V = np.linalg.eig(N)
@@ -787,7 +801,50 @@ def _inverse_form(problem, q, derivatives):
             dE, dA = problem.derivative(q)[:2]
             dN = np.linalg.solve(A, dE - dA @ N)
             dl = -_dlam_grid(mu, V, dN, not np.iscomplexobj(N)) / mu**2
-    return lam, V, dl
+    return lam, V, dl, np.linalg.norm(N, axis=(1, 2))
+
+
+def eigenvalues_with_rounding(problems, values):
+    """The eigenvalues the engine takes at one value of each problem, and their rounding.
+
+    As in a continuation: those of ``M = E⁻¹A``, or of the inverse form ``N = A⁻¹E`` where
+    ``E`` is close to singular (:data:`FAR_OUT_RATIO`, docs/theory.md §5.5); the rounding
+    of each eigenvalue is ``eps ‖M‖``, or ``eps ‖N‖ |λ|²`` for one taken from ``N``
+    (``δλ = -δμ/μ²``).  One eigenvalue call for all the problems whose matrices have one
+    size.
+
+    Parameters
+    ----------
+    problems : sequence of Problem
+    values : sequence of float
+        One parameter value per problem.
+
+    Returns
+    -------
+    list of (ndarray, ndarray)
+        Per problem, the eigenvalues ``(n,)`` and the rounding of each ``(n,)``.
+    """
+    eps = np.finfo(float).eps
+    q = [np.array([float(v)]) for v in values]
+    mats = [_operator(p, qi, False)[0][0] for p, qi in zip(problems, q)]
+    out = [None] * len(mats)
+    by_size = {}
+    for i, M in enumerate(mats):
+        by_size.setdefault(M.shape, []).append(i)
+    for idx in by_size.values():
+        M = np.stack([mats[i] for i in idx])
+        lam, V = np.linalg.eig(M)
+        from_N = np.zeros(lam.shape, dtype=bool)
+        norm_N = np.full(len(idx), np.nan)
+        requests = [_Eval(_Points(problems[i]), q[i], derivatives=False) for i in idx]
+        rows = [(k, slice(k, k + 1)) for k in range(len(idx))]
+        _near_singular(requests, rows, lam, V, None, forms=(from_N, norm_N))
+        noise = np.repeat(eps * np.linalg.norm(M, axis=(1, 2))[:, None], lam.shape[1], axis=1)
+        with np.errstate(over="ignore", invalid="ignore"):
+            noise = np.where(from_N, eps * norm_N[:, None] * np.abs(lam) ** 2, noise)
+        for k, i in enumerate(idx):
+            out[i] = (lam[k], noise[k])
+    return out
 
 
 def _judge_all(requests):

@@ -45,9 +45,9 @@ from .continuation import (
     Problem,
     StabilityResult,
     StableInterval,
-    _operator,
     check_grid_size,
     continuation_many,
+    eigenvalues_with_rounding,
 )
 
 __all__ = [
@@ -119,11 +119,11 @@ def speed_problem(model) -> Problem:
         unit="m/s",
         label=model.label,
         state_names=tuple(model.state_names),
-        constant_E=bool(getattr(pencil, "constant_E", False)),
     )
 
 
-#: The sign of ``Re λ`` is decided when ``|Re λ|`` exceeds this many ``eps ‖E⁻¹A‖``.
+#: The sign of ``Re λ`` is decided when ``|Re λ|`` exceeds this many times its rounding
+#: (``eps ‖E⁻¹A‖``, or ``eps ‖A⁻¹E‖ |λ|²`` for an eigenvalue of the inverse form).
 ROUNDING_MARGIN = 1.0
 
 
@@ -132,35 +132,24 @@ def _check_resolvable(model, U_min, lowest):
 
     The aerodynamic damping of the structural modes vanishes with ``U0`` while terms like
     the AoA sensor's ``ẏ/U0`` grow, so below some speed every ``Re λ`` of a lightly damped
-    mode is smaller than the rounding of the eigenvalues (``eps ‖E⁻¹A‖``): stability has
-    no numerical meaning there.  ``lowest``: ``(eigenvalues, ‖E⁻¹A‖)`` at ``U_min``
-    (:func:`_lowest_speed_eigenvalues`).
+    mode is smaller than the rounding of the eigenvalues: stability has no numerical
+    meaning there.  The rounding is that of the eigenproblem the engine solves at
+    ``U_min``: ``eps ‖E⁻¹A‖``, or, for the eigenvalues it takes from the inverse form
+    ``N = A⁻¹E`` where ``E`` is close to singular (docs/theory.md §5.5), ``eps ‖N‖ |λ|²``.
+    ``lowest``: ``(eigenvalues, their rounding)`` at ``U_min``
+    (:func:`~aeroservo.analysis.continuation.eigenvalues_with_rounding`).
     """
-    lam, norm = lowest
-    noise = ROUNDING_MARGIN * np.finfo(float).eps * norm
+    lam, noise = lowest
+    noise = ROUNDING_MARGIN * noise
     bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
     if bad.any():
+        j = np.nonzero(bad)[0][np.argmin(np.abs(lam.real[bad]))]
         raise ValueError(
             f"U_min={U_min!r} m/s is too low for {model.label!r}: the real parts of its "
-            f"eigenvalues there ({np.abs(lam.real[bad]).min():.3g} 1/s) are below the "
-            f"rounding of the eigenproblem ({noise:.3g} 1/s), so their sign has no "
+            f"eigenvalues there ({abs(lam[j].real):.3g} 1/s) are below the "
+            f"rounding of the eigenproblem ({noise[j]:.3g} 1/s), so their sign has no "
             "meaning; choose a larger U_min"
         )
-
-
-def _lowest_speed_eigenvalues(problems, U_mins):
-    """``(eigenvalues, ‖E⁻¹A‖)`` of each speed problem at its ``U_min``: one eigenvalue
-    call for all the problems whose matrices have one size."""
-    mats = [_operator(p, np.array([U_min]), False)[0][0] for p, U_min in zip(problems, U_mins)]
-    out = [None] * len(mats)
-    by_size = {}
-    for i, M in enumerate(mats):
-        by_size.setdefault(M.shape, []).append(i)
-    for idx in by_size.values():
-        lam = np.linalg.eigvals(np.stack([mats[i] for i in idx]))
-        for i, li in zip(idx, lam):
-            out[i] = (li, np.linalg.norm(mats[i]))
-    return out
 
 
 def _speed_grid(U_range, n, speeds):
@@ -269,7 +258,7 @@ def stability_many(
     # the checks of all the models in stacked calls, then their warnings and errors in order
     prefetch_speed_reasons(models, ranges)
     problems = [speed_problem(m) for m in models]
-    lowest = _lowest_speed_eigenvalues(problems, [r[0] for r in ranges])
+    lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
     for model, rng, low in zip(models, ranges, lowest):
         if isinstance(model, Model):  # say where the theory has no meaning (§5)
             warn_degeneracies(model, rng, stacklevel=stacklevel)

@@ -102,7 +102,8 @@ def _speeds(args, case_range, case_n, fallback):
 
 def run(args) -> int:
     """Run ``aeroservo stability``."""
-    from ..analysis.continuation import DEFAULT_N
+    from .._checks import check_speed_range
+    from ..analysis.continuation import DEFAULT_N, check_grid_size
     from ..analysis.stability import default_speed_range, stability
     from ._common import (
         STABILITY_COLUMNS,
@@ -147,6 +148,8 @@ def run(args) -> int:
             f"Reference section (Risø B1-18, Table 1), ω_fl/ω_α = {omega_ratio:g}, "
             f"t½ = {t_half:g} s"
         )
+    check_speed_range(*U_range)  # a bad range or grid: its one line, nothing printed before
+    check_grid_size(n)
     print(header, flush=True)
     results = {nm: stability(m, U_range, n) for nm, m in models.items()}
     print(stability_table(results, labels))
