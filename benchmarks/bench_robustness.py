@@ -6,7 +6,7 @@ sensor) at random sensor points, gains, flap stiffness and actuator lags, then (
 many) the reference section with 2-3 flap modes and 0-3 controllers on random modes, each
 with its own lag, are each swept on a coarse starting grid (5-10 speeds) over
 ``(0.05, 50) b ω_α`` and compared point by point with the number of unstable eigenvalues
-computed directly on a dense grid (400 speeds).  Prints the number of models that
+of the descriptor's ``(A, E)`` computed directly by QZ (scipy) on a dense grid (400 speeds).  Prints the number of models that
 disagree anywhere among those the tool does not warn about (must be 0), the number of
 :class:`~aeroservo.errors.UnresolvedCrossingWarning` raised, the models refused, and the
 models with a :class:`~aeroservo.errors.DegenerateModelWarning` (where the tool says it
