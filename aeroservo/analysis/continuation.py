@@ -202,6 +202,11 @@ class Problem:
     label : str
     state_names : sequence of str
         Names of the physical states (for the critical eigenvectors).
+    inverse_form : bool
+        Whether ``E`` may be close to singular, so that the eigenpairs are taken from
+        ``A⁻¹E`` where an eigenvalue is far out (:data:`FAR_OUT_RATIO`); False for a
+        constant, well-conditioned ``E``, where a far-out eigenvalue is a stiff mode (a
+        fast actuator) and ``E⁻¹A`` keeps every digit that matters.
     """
 
     matrices: object
@@ -215,6 +220,7 @@ class Problem:
     unit: str = "m/s"
     label: str = ""
     state_names: tuple = ()
+    inverse_form: bool = True
 
     def __post_init__(self):
         if not callable(self.matrices) or not callable(self.weights):
@@ -743,6 +749,8 @@ def _near_singular(requests, member_rows, lam, V, dl, forms=None):
     ``(rows,)`` of NaN, filled where an eigenvalue is taken from ``N = A⁻¹E`` (with the
     Frobenius norm of that ``N``): what the rounding of each eigenvalue is.
     """
+    if not any(requests[i].pts.problem.inverse_form for i, _ in member_rows):
+        return
     a = np.abs(lam)
     med = _median_rows(a)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -753,7 +761,7 @@ def _near_singular(requests, member_rows, lam, V, dl, forms=None):
     for i, sl in member_rows:
         prob = requests[i].pts.problem
         rows = np.nonzero(far[sl])[0]
-        if not rows.size:
+        if not prob.inverse_form or not rows.size:
             continue
         at = sl.start + rows
         try:

@@ -119,7 +119,26 @@ def speed_problem(model) -> Problem:
         unit="m/s",
         label=model.label,
         state_names=tuple(model.state_names),
+        inverse_form=not _well_conditioned_E(pencil),
     )
+
+
+#: A constant ``E`` whose condition number, equilibrated by its diagonal, is at most this
+#: is well conditioned: a far-out eigenvalue of ``E⁻¹A`` is then a stiff mode, not a
+#: singular ``E``, and the inverse form is not needed (docs/theory.md §5.5).
+E_COND_WELL = 1e4
+
+
+def _well_conditioned_E(pencil):
+    """Whether the pencil's ``E`` is constant and well conditioned (:data:`E_COND_WELL`)."""
+    if not getattr(pencil, "constant_E", False):
+        return False
+    E = pencil(np.ones(1))[0][0]
+    d = np.sqrt(np.abs(np.diagonal(E)))
+    d[d == 0] = 1.0
+    with np.errstate(all="ignore"):
+        cond = np.linalg.cond(E / d[:, None] / d[None, :])
+    return bool(np.isfinite(cond) and cond <= E_COND_WELL)
 
 
 #: The sign of ``Re λ`` is decided when ``|Re λ|`` exceeds this many times its rounding
