@@ -1,15 +1,16 @@
-"""The one solve of a descriptor pencil: ``M = E⁻¹A`` and its slope.
+"""The one solve of a descriptor pencil, ``M = E⁻¹A`` and its slope, and the one
+condition number of its ``E``.
 
 Used by the Laurent pencil (:meth:`aeroservo.model.descriptor.LaurentPencil.operator`,
-where ``E`` varies in many rows or the low-rank update would cancel) and by the
-continuation engine for problems without a fast operator.  Base layer: numpy only.
+where ``E`` varies in many rows or the low-rank update would cancel), by the model's
+diagnostics and by the continuation engine.  Base layer: numpy only.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["solve_pencil"]
+__all__ = ["solve_pencil", "equilibrated_cond"]
 
 
 def solve_pencil(E, A, dE=None, dA=None):
@@ -41,3 +42,23 @@ def solve_pencil(E, A, dE=None, dA=None):
     X = np.linalg.solve(E, np.concatenate([A, dA, dE], axis=-1))
     M = X[..., :n]
     return M, X[..., n : 2 * n] - X[..., 2 * n :] @ M
+
+
+def equilibrated_cond(E):
+    """The 2-norm condition numbers of ``D⁻¹ E D⁻¹``, ``D = diag(√|E_ii|)`` (a zero
+    diagonal entry scaled by 1): free of the units of the states (m, rad, flap units).
+
+    Parameters
+    ----------
+    E : ndarray, shape (k, n, n) or (n, n)
+
+    Returns
+    -------
+    ndarray, shape (k,) or float
+        ``inf`` (or NaN) where ``E`` is singular.
+    """
+    E = np.asarray(E)
+    d = np.sqrt(np.abs(np.diagonal(E, axis1=-2, axis2=-1)))
+    d = np.where(d == 0, 1.0, d)
+    with np.errstate(all="ignore"):
+        return np.linalg.cond(E / d[..., :, None] / d[..., None, :])

@@ -34,6 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import check_speed_range
+from .._linalg import equilibrated_cond
 from ..errors import UnresolvedCrossingWarning
 from ..model.descriptor import Model
 from ..model.diagnostics import prefetch_speed_reasons, warn_degeneracies
@@ -133,11 +134,7 @@ def _well_conditioned_E(pencil):
     """Whether the pencil's ``E`` is constant and well conditioned (:data:`E_COND_WELL`)."""
     if not getattr(pencil, "constant_E", False):
         return False
-    E = pencil(np.ones(1))[0][0]
-    d = np.sqrt(np.abs(np.diagonal(E)))
-    d[d == 0] = 1.0
-    with np.errstate(all="ignore"):
-        cond = np.linalg.cond(E / d[:, None] / d[None, :])
+    cond = float(equilibrated_cond(pencil(np.ones(1))[0][0]))
     return bool(np.isfinite(cond) and cond <= E_COND_WELL)
 
 

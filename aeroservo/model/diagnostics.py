@@ -44,6 +44,7 @@ import numpy as np
 
 from .._assign import greedy_assignment
 from .._checks import check_positive, check_scalar, check_speed_range
+from .._linalg import equilibrated_cond
 from ..errors import DegenerateModelWarning
 from .descriptor import Model
 
@@ -171,10 +172,7 @@ def _pencil_reasons_many(cases):
         # equilibrated condition numbers of E, then the eigenvalues of the pencil and of
         # the descriptor at the speeds where E is well conditioned
         Ed = np.concatenate([m[2] for m in members])
-        d = np.sqrt(np.abs(np.diagonal(Ed, axis1=1, axis2=2)))
-        d[d == 0] = 1.0
-        with np.errstate(all="ignore"):
-            conds = np.linalg.cond(Ed / d[:, :, None] / d[:, None, :])
+        conds = equilibrated_cond(Ed)
         good = np.isfinite(conds) & (conds <= COND_MAX)
         Ad = np.concatenate([m[3] for m in members])
         Ep = np.concatenate([m[4] for m in members])
