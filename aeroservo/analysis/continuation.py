@@ -690,7 +690,12 @@ def _evaluate(requests):
             )
         bounds = np.cumsum([0] + [m.shape[0] for _, m, _ in members])
         member_rows = [(i, slice(lo, hi)) for (i, _, _), lo, hi in zip(members, bounds, bounds[1:])]
-        _near_singular(requests, member_rows, lam, V, dl if d else None)
+        _near_singular(
+            [(requests[i].pts.problem, requests[i].p, sl) for i, sl in member_rows],
+            lam,
+            V,
+            dl if d else None,
+        )
         finite = np.isfinite(lam).all(axis=1)
         ok, slices = [], []
         for i, sl in member_rows:
@@ -739,17 +744,17 @@ def _median_rows(a):
     return np.where(nan, np.nan, med) if nan.any() else med
 
 
-def _near_singular(requests, member_rows, lam, V, dl, forms=None):
+def _near_singular(members, lam, V, dl, forms=None):
     """Replace, in place, the eigenpairs (and slopes) of the values where ``E`` is close
     to singular (:data:`FAR_OUT_RATIO`) by those of the inverse form ``A⁻¹E``
     (docs/theory.md §5.5): the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept
-    from it.  ``member_rows``: ``(request index, rows of lam)`` of each request.
+    from it.  ``members``: ``(problem, its values, its rows of lam)`` of each problem.
 
     ``forms``, if given, a pair ``(from_N, norm_N)`` of arrays ``(rows, n)`` of False and
     ``(rows,)`` of NaN, filled where an eigenvalue is taken from ``N = A⁻¹E`` (with the
     Frobenius norm of that ``N``): what the rounding of each eigenvalue is.
     """
-    if not any(requests[i].pts.problem.inverse_form for i, _ in member_rows):
+    if not any(prob.inverse_form for prob, _, _ in members):
         return
     a = np.abs(lam)
     med = _median_rows(a)
@@ -758,14 +763,13 @@ def _near_singular(requests, member_rows, lam, V, dl, forms=None):
     far = far_out.any(axis=1)
     if not far.any():
         return
-    for i, sl in member_rows:
-        prob = requests[i].pts.problem
+    for prob, p, sl in members:
         rows = np.nonzero(far[sl])[0]
         if not prob.inverse_form or not rows.size:
             continue
         at = sl.start + rows
         try:
-            lq, Vq, dq, nN = _inverse_form(prob, requests[i].p[rows], dl is not None)
+            lq, Vq, dq, nN = _inverse_form(prob, p[rows], dl is not None)
         except np.linalg.LinAlgError:  # A singular there too: keep E⁻¹A's values
             continue
         # the better conditioned of the two forms: the smaller spread of |eigenvalue|
@@ -844,9 +848,8 @@ def eigenvalues_with_rounding(problems, values):
         lam, V = np.linalg.eig(M)
         from_N = np.zeros(lam.shape, dtype=bool)
         norm_N = np.full(len(idx), np.nan)
-        requests = [_Eval(_Points(problems[i]), q[i], derivatives=False) for i in idx]
-        rows = [(k, slice(k, k + 1)) for k in range(len(idx))]
-        _near_singular(requests, rows, lam, V, None, forms=(from_N, norm_N))
+        members = [(problems[i], q[i], slice(k, k + 1)) for k, i in enumerate(idx)]
+        _near_singular(members, lam, V, None, forms=(from_N, norm_N))
         noise = np.repeat(eps * np.linalg.norm(M, axis=(1, 2))[:, None], lam.shape[1], axis=1)
         with np.errstate(over="ignore", invalid="ignore"):
             noise = np.where(from_N, eps * norm_N[:, None] * np.abs(lam) ** 2, noise)

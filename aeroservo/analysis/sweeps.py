@@ -161,9 +161,9 @@ def set_parameter(obj, path, value):
                 f"cannot set {path!r}: {type(obj).__name__}.{head} is {held}, "
                 f"it has no element [{index}]"
             )
-        elem = value if not rest else set_parameter(sub[index], rest, value)
-        new = sub[:index] + (elem,) + (sub[index + 1 :] if index != -1 else ())
-        return dataclasses.replace(obj, **{head: new})
+        new = list(sub)
+        new[index] = value if not rest else set_parameter(sub[index], rest, value)
+        return dataclasses.replace(obj, **{head: tuple(new)})
     if not rest:
         return dataclasses.replace(obj, **{head: value})
     if sub is None:
