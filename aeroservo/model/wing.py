@@ -1,0 +1,693 @@
+"""A finite wing: a cantilever beam carrying strips of the section model (docs/wing.md).
+
+Every strip is the package's own section (:class:`~aeroservo.model.descriptor.Model`: the
+indicial set, the added-mass terms, the flap modes and the pressure at any chord point) at the
+local chord and elastic axis.  Its signal rows, over the section's basis
+``[q̈ | q̇ | q | z | β_ctrl | w_g | β_off]``, are mapped onto the wing's basis
+``[q̈ | q̇ | q | z (all strips) | β_ctrl | w_g | β_off]`` by the strip's modal matrix ``T_s``
+(``y = φ_w(r_s) q``, ``α = φ_θ(r_s) q``, ``β = β_segment``) and integrated over the span,
+``Q = Σ_s Δr_s T_sᵀ F_s`` (docs/wing.md (W.7)-(W.9)); the descriptor is then assembled as
+the section's is (docs/theory.md §5).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from scipy.special import kv
+
+from .._checks import as_speeds, check_int, check_positive, check_scalar
+from .aerodynamics import RISO_B1_18, IndicialSet
+from .controllers import Controller, lag_rate
+from .descriptor import Basis, LaurentPencil, Model
+from .section import Section
+from .strips import STRIP_RULES, FlapSegment, ModalBasis, SpanTable, strip_layout
+from .structure import structural_matrices
+
+__all__ = ["WingModel", "SpanController", "theodorsen_p"]
+
+
+def theodorsen_p(p):
+    """Theodorsen's function continued to complex ``p̄ = s b/U0``: ``K₁(p̄)/(K₀(p̄) + K₁(p̄))``.
+
+    On ``p̄ = ik`` it is ``C(k) = H₁⁽²⁾/(H₁⁽²⁾ + i H₀⁽²⁾)`` (docs/wing.md (W.14)).
+
+    Parameters
+    ----------
+    p : complex or array_like
+        Nondimensional Laplace variable ``s b/U0``, off the negative real axis.
+    """
+    p = np.asarray(p, dtype=complex)
+    k1 = kv(1, p)
+    return k1 / (kv(0, p) + k1)
+
+
+@dataclass(frozen=True)
+class SpanController:
+    """A section controller reading its sensor at span station ``r`` (docs/wing.md §4).
+
+    Parameters
+    ----------
+    controller : Controller
+        :class:`~aeroservo.model.controllers.HeavePD`, ``AngleOfAttack`` or
+        ``PressureDifference`` of the section; its ``flap`` field picks the chordwise mode(s)
+        of the segment it drives.
+    r : float
+        Sensor span station [m]: the sensor reads the strip that contains ``r``.
+    segment : int
+        The flap segment it drives.
+    """
+
+    controller: Controller
+    r: float
+    segment: int = 0
+
+    def __post_init__(self):
+        if not isinstance(self.controller, Controller):
+            raise TypeError(f"controller must be a Controller, got {self.controller!r}")
+        check_scalar("r", self.r)
+        object.__setattr__(self, "r", float(self.r))
+        object.__setattr__(self, "segment", check_int("segment", self.segment, minimum=0))
+
+    @property
+    def label(self) -> str:
+        return f"{self.controller.label}@{self.r:g}m"
+
+    def scaled(self, k) -> SpanController:
+        """The same controller with every gain times ``k``.
+
+        Parameters
+        ----------
+        k : float
+            Gain factor.
+        """
+        from dataclasses import replace
+
+        return replace(self, controller=self.controller.scaled(k))
+
+
+def _dof_name(name):
+    return name.replace(" ", "")
+
+
+@dataclass(frozen=True)
+class WingModel:
+    """A straight cantilever wing in strip theory, ``E(U0) ẋ = A(U0) x + B(U0) u`` (docs/wing.md).
+
+    Parameters
+    ----------
+    table : SpanTable
+        Spanwise chord, elastic axis, centre of gravity, mass and inertia.
+    modes : ModalBasis
+        The structural modes (given directly, or :func:`~aeroservo.model.strips.uniform_modes`).
+    rho : float
+        Air density [kg/m³].
+    indicial : IndicialSet
+        Wake lag terms of every strip.
+    flaps : tuple of FlapSegment
+    controllers : tuple of SpanController
+    n_strips : int
+        Strips over the span (the segment ends are strip edges).
+    rule : str
+        ``'gauss'`` or ``'midpoint'`` strips (:func:`~aeroservo.model.strips.strip_layout`).
+    acceleration_terms : bool
+        ``False`` drops the added-mass terms of the loads.
+    name : str
+    """
+
+    table: SpanTable
+    modes: ModalBasis
+    rho: float = 1.225
+    indicial: IndicialSet = RISO_B1_18
+    flaps: tuple = ()
+    controllers: tuple = ()
+    n_strips: int = 16
+    rule: str = "gauss"
+    acceleration_terms: bool = True
+    name: str = ""
+
+    parameter = "U"
+    parameter_unit = "m/s"
+
+    def __post_init__(self):
+        if not isinstance(self.table, SpanTable):
+            raise TypeError(f"table must be a SpanTable, got {type(self.table).__name__}")
+        if not isinstance(self.modes, ModalBasis):
+            raise TypeError(f"modes must be a ModalBasis, got {type(self.modes).__name__}")
+        if self.modes.r[-1] < self.table.length * (1 - 1e-9):
+            raise ValueError("the modes' nodes must cover the span of the table")
+        check_scalar("rho", self.rho)
+        check_positive("rho", self.rho)
+        object.__setattr__(self, "rho", float(self.rho))
+        if not isinstance(self.indicial, IndicialSet):
+            raise TypeError(f"indicial must be an IndicialSet, got {self.indicial!r}")
+        for k, cls in (("flaps", FlapSegment), ("controllers", SpanController)):
+            v = getattr(self, k)
+            v = (v,) if isinstance(v, cls) else tuple(v)
+            if not all(isinstance(x, cls) for x in v):
+                raise TypeError(f"{k} must be a sequence of {cls.__name__}, got {v!r}")
+            object.__setattr__(self, k, v)
+        object.__setattr__(self, "n_strips", check_int("n_strips", self.n_strips, minimum=1))
+        if self.rule not in STRIP_RULES:
+            raise ValueError(f"rule={self.rule!r} must be one of {STRIP_RULES}")
+        for c in self.controllers:
+            if c.segment >= len(self.flaps):
+                raise ValueError(
+                    f"controller {c.label} drives segment {c.segment}; "
+                    f"the wing has {len(self.flaps)} flap segments"
+                )
+            if not 0.0 <= c.r <= self.table.length:
+                raise ValueError(f"sensor station r={c.r} must lie on the span [0, L]")
+            c.controller.weights(self.flaps[c.segment].nf)
+        if not isinstance(self.name, str):
+            raise TypeError(f"name must be a str, got {self.name!r}")
+        self.strips  # noqa: B018  (lay out now, so bad segments fail here)
+
+    # ------------------------------------------------------------------ sizes and names
+    @cached_property
+    def strips(self):
+        """The strip layout (:class:`~aeroservo.model.strips.Strips`)."""
+        return strip_layout(self.table.length, self.n_strips, self.flaps, self.rule)
+
+    @property
+    def nm(self) -> int:
+        """Number of structural modes."""
+        return self.modes.n
+
+    @cached_property
+    def _flap_offsets(self):
+        off, out = 0, []
+        for g in self.flaps:
+            out.append(off)
+            off += g.nf
+        return tuple(out), off
+
+    @property
+    def nf(self) -> int:
+        """Number of flap coordinates (every segment's chordwise modes)."""
+        return self._flap_offsets[1]
+
+    @property
+    def nq(self) -> int:
+        return self.nm + self.nf
+
+    @property
+    def nz(self) -> int:
+        """Wake lag states (all strips)."""
+        return self.strips.n * self.indicial.n
+
+    @cached_property
+    def lag_flaps(self) -> tuple:
+        """Flap coordinates whose actuator has a lag state."""
+        out = []
+        for g, off in zip(self.flaps, self._flap_offsets[0]):
+            if g.t_half > 0:
+                out += [off + j for j in range(g.nf)]
+        return tuple(out)
+
+    @property
+    def t_halves(self) -> tuple:
+        return tuple(g.t_half for g in self.flaps for _ in range(g.nf))
+
+    @property
+    def n_states(self) -> int:
+        return 2 * self.nq + self.nz + len(self.lag_flaps)
+
+    @cached_property
+    def basis(self) -> Basis:
+        return Basis(self.nq, self.nz, self.nf)
+
+    @property
+    def flap_names(self) -> tuple:
+        out = []
+        for i, g in enumerate(self.flaps):
+            out += [f"beta{i + 1}"] if g.nf == 1 else [f"beta{i + 1}_{j + 1}" for j in range(g.nf)]
+        return tuple(out)
+
+    @property
+    def dof_names(self) -> tuple:
+        return tuple(_dof_name(n) for n in self.modes.names) + self.flap_names
+
+    @property
+    def input_names(self) -> tuple:
+        return tuple(f"beta_off[{j}]" for j in range(self.nf)) + ("w_g",)
+
+    @property
+    def state_names(self) -> list:
+        names = [f"{d}_dot" for d in self.dof_names] + list(self.dof_names)
+        names += [
+            f"z{i + 1}_s{s + 1}" for s in range(self.strips.n) for i in range(self.indicial.n)
+        ]
+        return names + [f"beta_ctrl{j + 1}" for j in self.lag_flaps]
+
+    @property
+    def state_groups(self) -> list:
+        fl = [f"flap {i + 1}" for i, g in enumerate(self.flaps) for _ in range(g.nf)]
+        g = list(self.modes.names) + fl
+        return g + g + ["wake"] * self.nz + ["actuator"] * len(self.lag_flaps)
+
+    @property
+    def label(self) -> str:
+        if self.name:
+            return self.name
+        if not self.controllers:
+            return "wing"
+        return "wing + " + " + ".join(c.label for c in self.controllers)
+
+    def replace(self, **changes) -> WingModel:
+        """A copy with some fields changed (validated again)."""
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+    # ------------------------------------------------------------------ strips as sections
+    def section_at(self, r) -> Section:
+        """The local section at span station ``r`` (structural values only for reference).
+
+        Parameters
+        ----------
+        r : float
+            Span station [m].
+        """
+        t = {k: float(v[0]) for k, v in self.table.at(r).items()}
+        b = 0.5 * t["chord"]
+        eps_ea, eps_cg = 2 * t["x_ea"] - 1, 2 * t["x_cg"] - 1
+        d = b * (eps_cg - eps_ea)
+        I_cg = max(t["I_ea"] - t["mass"] * d * d, 0.0)
+        return Section(b, eps_ea, eps_cg, t["mass"], I_cg, 1.0, 1.0, rho=self.rho)
+
+    def _section_model(self, s, segment):
+        flap = None if segment < 0 else self.flaps[segment].flap
+        return Model(
+            self.section_at(self.strips.r[s]),
+            flap,
+            self.indicial,
+            acceleration_terms=self.acceleration_terms,
+        )
+
+    @cached_property
+    def _strip_models(self):
+        return tuple(self._section_model(s, int(g)) for s, g in enumerate(self.strips.segment))
+
+    @cached_property
+    def _shapes(self):
+        """``(w, θ)`` of every mode at the strips, each ``(n_strips, nm)``."""
+        return self.modes.at(self.strips.r)
+
+    def _T(self, s, segment, cover=1.0):
+        """``T_s``: the section coordinates ``[y, α, β..]`` of strip ``s`` from the wing's q."""
+        nfs = 0 if segment < 0 else self.flaps[segment].nf
+        T = np.zeros((2 + nfs, self.nq))
+        w, th = self._shapes
+        T[0, : self.nm] = w[s]
+        T[1, : self.nm] = th[s]
+        if nfs:
+            off = self.nm + self._flap_offsets[0][segment]
+            T[2:, off : off + nfs] = cover * np.eye(nfs)
+        return T
+
+    def _P(self, s, segment, cover=1.0):
+        """Section basis of strip ``s`` -> the wing's basis (docs/wing.md (W.8))."""
+        Bs = self._strip_models[s].basis if segment == self.strips.segment[s] else None
+        nfs = 0 if segment < 0 else self.flaps[segment].nf
+        Bs = Bs or Basis(2 + nfs, self.indicial.n, max(nfs, 1))
+        Bw = self.basis
+        T = self._T(s, segment, cover)
+        P = np.zeros((Bs.size, Bw.size))
+        for a, c in ((Bs.qdd, Bw.qdd), (Bs.qd, Bw.qd), (Bs.q, Bw.q)):
+            P[a, c] = T
+        nz = self.indicial.n
+        P[Bs.z, Bw.z.start + s * nz : Bw.z.start + (s + 1) * nz] = np.eye(nz)
+        P[Bs.wg, Bw.wg] = 1.0
+        if nfs:
+            j0 = self._flap_offsets[0][segment]
+            for j in range(nfs):
+                P[Bs.bc + j, Bw.bc + j0 + j] = cover
+                P[Bs.boff + j, Bw.boff + j0 + j] = cover
+        return P
+
+    @cached_property
+    def _maps(self):
+        return tuple(
+            (self._T(s, int(g)), self._P(s, int(g))) for s, g in enumerate(self.strips.segment)
+        )
+
+    # ------------------------------------------------------------------ structure
+    @cached_property
+    def structure(self):
+        """``(M, C, K, k_ctrl)`` of the wing's coordinates (docs/wing.md (W.10))."""
+        nq, nm = self.nq, self.nm
+        M, C, K = np.zeros((3, nq, nq))
+        M[:nm, :nm], C[:nm, :nm] = self.modes.mass, self.modes.damping
+        K[:nm, :nm] = self.modes.stiffness
+        kc = np.zeros((nq, self.nf))
+        for s, g in enumerate(self.strips.segment):
+            if g < 0:
+                continue
+            sm = self._strip_models[s]
+            Ms, Cs, Ks, kcs = structural_matrices(sm.section, sm.flap)
+            kcs = kcs[:, None] if kcs.ndim == 1 else kcs
+            for X in (Ms, Cs, Ks):
+                X[:2, :2] = 0.0  # the beam modes carry the section's own mass and springs
+            T, dr = self._maps[s][0], self.strips.dr[s]
+            M += dr * T.T @ Ms @ T
+            C += dr * T.T @ Cs @ T
+            K += dr * T.T @ Ks @ T
+            j0 = self._flap_offsets[0][g]
+            kc[:, j0 : j0 + kcs.shape[1]] += dr * T.T @ kcs
+        return M, C, K, kc
+
+    # ------------------------------------------------------------------ signal rows
+    def rows(self, U) -> dict:
+        """The wing's signals over its basis: ``F`` (k, nq, size), ``w34`` (k, n_strips, size),
+        ``beta_set`` and ``beta_cmd`` (k, nf, size) (docs/wing.md (W.9)).
+
+        Parameters
+        ----------
+        U : array_like
+            Flow speeds [m/s].
+        """
+        U = as_speeds(U)
+        Bw, k = self.basis, U.size
+        F = np.zeros((k, self.nq, Bw.size))
+        w34 = np.zeros((k, self.strips.n, Bw.size))
+        for s, sm in enumerate(self._strip_models):
+            T, P = self._maps[s]
+            r = sm.rows(U)
+            F += self.strips.dr[s] * np.einsum("iq,kqa,ab->kib", T.T, r["F"], P)
+            w34[:, s] = r["w34"] @ P
+        beta_set = np.zeros((k, self.nf, Bw.size))
+        for c in self.controllers:
+            j0 = self._flap_offsets[0][c.segment]
+            w = c.controller.weights(self.flaps[c.segment].nf)
+            beta_set[:, j0 : j0 + w.size] += w[None, :, None] * self._sensor_row(c, U)[:, None]
+        beta_cmd = beta_set.copy()
+        for j in range(self.nf):
+            beta_cmd[:, j, Bw.boff + j] += 1.0
+        return {"F": F, "w34": w34, "beta_set": beta_set, "beta_cmd": beta_cmd}
+
+    def _sensor_strip(self, r):
+        edges = np.concatenate([[0.0], np.cumsum(self.strips.dr)])
+        return int(min(np.searchsorted(edges, r, side="right") - 1, self.strips.n - 1))
+
+    def _sensor_models(self, c):
+        """(rows model, its segment, its cover, gain model) of a span controller's strip."""
+        s = self._sensor_strip(c.r)
+        own = int(self.strips.segment[s])
+        gain_model = self._section_model(s, c.segment)
+        if own >= 0:
+            return s, self._strip_models[s], own, 1.0, gain_model
+        return s, gain_model, c.segment, 0.0, gain_model
+
+    def _sensor_row(self, c, U):
+        """``Σ gain · signal`` of one span controller over the wing's basis, (k, size)."""
+        s, sm, seg, cover, gm = self._sensor_models(c)
+        P = self._P(s, seg, cover)
+        rows = sm.rows(U)
+        out = np.zeros((U.size, sm.basis.size))
+        ctrl = c.controller
+        for sig, g in ctrl.gains(gm, U).items():
+            if sig == "alpha_ctrl":
+                r = sm.aoa_row(U, ctrl.eps_ctrl)
+            elif sig == "dp":
+                r = sm.dp_row(U, sm.pressure_at(ctrl.eps_p), rows["w34"], rows["w_eff"])
+            else:
+                r = np.zeros_like(out)
+                name = sig[:-4] if sig.endswith("_dot") else sig
+                i = sm.dof_names.index(name)
+                r[:, (sm.basis.qd if sig.endswith("_dot") else sm.basis.q).start + i] = 1.0
+            out += g[:, None] * r
+        return out @ P
+
+    # ------------------------------------------------------------------ descriptor form
+    @cached_property
+    def _xcols(self):
+        Bw = self.basis
+        cols = list(range(Bw.qd.start, Bw.qd.stop)) + list(range(Bw.q.start, Bw.q.stop))
+        cols += list(range(Bw.z.start, Bw.z.stop)) + [Bw.bc + j for j in self.lag_flaps]
+        return np.array(cols, dtype=np.intp)
+
+    def descriptor(self, U):
+        """``E(U0) ẋ = A(U0) x + B(U0) u`` at speeds ``U`` (docs/wing.md (W.11)).
+
+        Parameters
+        ----------
+        U : array_like
+            Flow speeds [m/s], shape ``(k,)``.
+
+        Returns
+        -------
+        E, A : ndarray, shape (k, n, n)
+        B : ndarray, shape (k, n, nf + 1)
+            Inputs :attr:`input_names`: the flap command offsets and a uniform gust ``w_g``.
+        """
+        U = as_speeds(U)
+        rows = self.rows(U)
+        Bw, nq, k, n = self.basis, self.nq, U.size, self.n_states
+        Ms, Cs, Ks, kc = self.structure
+        R = -rows["F"]
+        R[:, :, Bw.qdd] += Ms
+        R[:, :, Bw.qd] += Cs
+        R[:, :, Bw.q] += Ks
+        lags = self.lag_flaps
+        for j in range(self.nf):
+            if j in lags:
+                R[:, :, Bw.bc + j] -= kc[:, j]
+            else:
+                R -= kc[None, :, j, None] * rows["beta_cmd"][:, j][:, None, :]
+        xc = self._xcols
+        uc = [Bw.boff + j for j in range(self.nf)] + [Bw.wg]
+        E, A = np.zeros((2, k, n, n))
+        Bm = np.zeros((k, n, len(uc)))
+        E[:, :nq, :nq] = R[:, :, Bw.qdd]
+        A[:, :nq, :] = -R[:, :, xc]
+        Bm[:, :nq, :] = -R[:, :, uc]
+        E[:, nq : 2 * nq, nq : 2 * nq] = np.eye(nq)
+        A[:, nq : 2 * nq, :nq] = np.eye(nq)
+        nzs = self.indicial.n
+        if nzs:
+            Ai, bi = np.asarray(self.indicial.A), np.asarray(self.indicial.b)
+            for s, sm in enumerate(self._strip_models):
+                rate = (U[:, None] / sm.section.b) * bi  # (k, nz)
+                Zr = (rate * Ai)[:, :, None] * rows["w34"][:, s][:, None, :]
+                cz = Bw.z.start + s * nzs
+                Zr[:, :, cz : cz + nzs] -= rate[:, :, None] * np.eye(nzs)
+                iz = slice(2 * nq + s * nzs, 2 * nq + (s + 1) * nzs)
+                E[:, iz, iz] = np.eye(nzs)
+                A[:, iz, :] = Zr[:, :, xc]
+                Bm[:, iz, :] = Zr[:, :, uc]
+        for m, j in enumerate(lags):
+            i = 2 * nq + self.nz + m
+            lam = lag_rate(self.t_halves[j])
+            cmd = rows["beta_cmd"][:, j]
+            E[:, i, i] = 1.0
+            E[:, i, :nq] = lam * cmd[:, Bw.qdd]
+            A[:, i, :] = -lam * cmd[:, xc]
+            A[:, i, i] += lam
+            Bm[:, i, :] = -lam * cmd[:, uc]
+        return E, A, Bm
+
+    @cached_property
+    def pencil(self) -> LaurentPencil:
+        """The descriptor as a Laurent polynomial in ``U0`` (docs/theory.md (T.80)), fitted at
+        five speeds ``U_ref 4^j``, ``U_ref = b_root ω_max`` of the modal basis."""
+        U_ref = 0.5 * float(self.table.chord[0]) * float(self.modes.frequencies().max())
+        return LaurentPencil.fit(self.descriptor, U_ref * 4.0 ** np.arange(-2, 3))
+
+    def state_scale(self, U):
+        """Weights for MAC tracking, shape (k, n): modal coordinates times the largest tip-ward
+        deflection of their shape (bending over the root half chord, twist in radians),
+        flap coordinates ``|ū(1)|``, lag states ``1/U0``.
+
+        Parameters
+        ----------
+        U : array_like
+            Flow speeds [m/s].
+        """
+        U = as_speeds(U)
+        s = np.empty((U.size, self.n_states))
+        s[:] = self._scale_base
+        s[:, 2 * self.nq : 2 * self.nq + self.nz] = 1.0 / U[:, None]
+        return s
+
+    @cached_property
+    def _scale_base(self):
+        b = 0.5 * float(self.table.chord[0])
+        w = np.abs(self.modes.w).max(axis=0) / b + np.abs(self.modes.theta).max(axis=0)
+        fl = []
+        for g in self.flaps:
+            modes = g.flap.modes if g.nf > 1 else (g.flap,)
+            fl += [abs(f.shape.u_te) for f in modes]
+        w = np.concatenate([w, fl])
+        lag = [w[self.nm + j] for j in self.lag_flaps]
+        return np.concatenate([w, w, np.zeros(self.nz), lag])
+
+    def divergence_speed(self) -> float | None:
+        """Static divergence speed [m/s]: the lowest ``U0`` where ``det D(0; U0) = 0``
+        (docs/wing.md (W.16)), from the generalized eigenproblem ``K_s q = U0² K_a q``."""
+        from scipy.linalg import eig
+
+        K = self.frequency_matrix(1.0, 0.0).real  # K_s - 1² K_a
+        K0 = self.structure[2]
+        Ka = K0 - K
+        lam = eig(Ka, K0, right=False)
+        lam = lam[np.isfinite(lam) & (np.abs(lam.imag) < 1e-9 * np.abs(lam)) & (lam.real > 0)]
+        if lam.size == 0:
+            return None
+        return float(1.0 / math.sqrt(lam.real.max()))
+
+    def reversal_speed(self) -> float | None:
+        return None
+
+    # ------------------------------------------------------------------ frequency domain
+    def frequency_matrix(self, U, s, lift=None):
+        """The dynamic matrix ``D(s; U0)`` of the wing's coordinates (docs/wing.md (W.13)).
+
+        ``D(s) = M s² + C s + K - Σ_s Δr Tᵀ F_s(s) T - K_c G_a(s) β_set(s)`` with each strip's
+        wake by the lift deficiency ``C(s b/U0)`` instead of lag states: exact Theodorsen
+        (``lift=None``, continued to complex ``s`` by :func:`theodorsen_p`) or an
+        :class:`IndicialSet`'s rational ``1 - Σ A_i p̄/(p̄ + b_i)``; ``G_a = λ/(λ - s)`` the
+        actuator lag.  Flutter where ``det D(iω) = 0``, divergence where ``det D(0) = 0``.
+
+        Parameters
+        ----------
+        U : float
+            Flow speed [m/s], > 0.
+        s : complex
+            Laplace variable [1/s].
+        lift : None or IndicialSet
+        """
+        U = float(check_positive("U", check_scalar("U", U)))
+        s = complex(s)
+        M, C, K, kc = self.structure
+        D = M * s * s + C * s + K
+        q_of = {}
+        for i, sm in enumerate(self._strip_models):
+            T = self._maps[i][0]
+            Fq, _ = self._strip_loads(sm, U, s, lift)
+            D -= self.strips.dr[i] * T.T @ Fq @ T
+            q_of[i] = T
+        if self.nf:
+            G = np.array(
+                [1.0 if t == 0 else lag_rate(t) / (lag_rate(t) - s) for t in self.t_halves]
+            )
+            bset = np.zeros((self.nf, self.nq), dtype=complex)
+            for c in self.controllers:
+                j0 = self._flap_offsets[0][c.segment]
+                w = c.controller.weights(self.flaps[c.segment].nf)
+                bset[j0 : j0 + w.size] += np.outer(w, self._sensor_vector(c, U, s, lift))
+            D -= (kc * G[None, :]) @ bset
+        return D
+
+    @staticmethod
+    def _lift(sm, U, s, lift):
+        p = s * sm.section.b / U
+        if lift is None:
+            return complex(theodorsen_p(p)) if p != 0 else 1.0
+        return 1.0 - sum(a * p / (p + bb) for a, bb in zip(lift.A, lift.b))
+
+    def _strip_loads(self, sm, U, s, lift):
+        """``(F(s) per section q, (w34(s), w_eff(s)) vectors)`` of one strip (W.12)."""
+        lc = sm.loads
+        v34 = lc.d_w * s + U * lc.e_w
+        Cs = self._lift(sm, U, s, lift)
+        F = lc.N_acc * s * s + U * lc.N_rate * s + U * U * lc.N_disp
+        F = F + U * Cs * np.outer(lc.n_w, v34)
+        return F, (v34, Cs * v34)
+
+    def _sensor_vector(self, c, U, s, lift):
+        """``Σ gain · signal(s)`` of a span controller as a row over the wing's q."""
+        i, sm, seg, cover, gm = self._sensor_models(c)
+        T = self._T(i, seg, cover)
+        ctrl = c.controller
+        Ua = np.array([U])
+        out = np.zeros(sm.nq, dtype=complex)
+        _, (v34, veff) = self._strip_loads(sm, U, s, lift)
+        for sig, g in ctrl.gains(gm, Ua).items():
+            g = float(g[0])
+            if sig == "alpha_ctrl":
+                v = np.zeros(sm.nq, dtype=complex)
+                v[1] = 1.0
+                v[0] = -s / U
+                v[1] += s * sm.section.b * (ctrl.eps_ctrl - sm.section.eps_ea) / U
+            elif sig == "dp":
+                t = sm.pressure_at(ctrl.eps_p).terms(Ua)
+                v = t["qdd"][0] * s * s + t["qd"][0] * s + t["q"][0]
+                v = v + t["w_eff"][0] * veff + t["w34"][0] * v34
+            else:
+                name = sig[:-4] if sig.endswith("_dot") else sig
+                v = np.zeros(sm.nq, dtype=complex)
+                v[sm.dof_names.index(name)] = s if sig.endswith("_dot") else 1.0
+            out += g * v
+        return out @ T
+
+    def exact_eigenvalue(self, U, s0, lift=None, tol=1e-12, max_iter=50):
+        """An eigenvalue ``s`` of ``D(s; U0) q = 0`` near ``s0``, by Newton's method on
+        ``det D`` (``Δs = -1/tr(D⁻¹ D')``, docs/wing.md (W.15)).
+
+        Parameters
+        ----------
+        U : float
+            Flow speed [m/s].
+        s0 : complex
+            Start, e.g. an eigenvalue of the state-space model [1/s].
+        lift : None or IndicialSet
+            As in :meth:`frequency_matrix`.
+        tol : float
+            Relative step size that ends the iteration.
+        max_iter : int
+            Most Newton steps.
+
+        Returns
+        -------
+        complex
+        """
+        s = complex(s0)
+        for _ in range(check_int("max_iter", max_iter, minimum=1)):
+            h = 1e-6 * max(abs(s), 1.0)
+            D = self.frequency_matrix(U, s, lift)
+            dD = (self.frequency_matrix(U, s + h, lift) - self.frequency_matrix(U, s - h, lift)) / (
+                2 * h
+            )
+            step = -1.0 / np.trace(np.linalg.solve(D, dD))
+            s += step
+            if abs(step) <= tol * max(abs(s), 1.0):
+                return s
+        raise RuntimeError(f"no eigenvalue of D(s; U={U}) converged from s0={s0}")
+
+    def exact_flutter(self, U0, omega0, lift=None, tol=1e-10, max_iter=40):
+        """Flutter ``(U_F, ω_F)`` where ``det D(iω; U0) = 0`` (docs/wing.md (W.15)).
+
+        Newton's method on the neutral eigenvalue: at each speed the eigenvalue ``s(U0)``
+        near ``iω`` (:meth:`exact_eigenvalue`), then a secant step on ``Re s(U0) = 0``.
+
+        Parameters
+        ----------
+        U0, omega0 : float
+            Start: the state-space sweep's flutter speed [m/s] and frequency [rad/s].
+        lift : None or IndicialSet
+        tol : float
+            Relative change of the speed that ends the iteration.
+        max_iter : int
+            Most secant steps.
+
+        Returns
+        -------
+        (float, float)
+            Flutter speed [m/s] and frequency [rad/s].
+        """
+        U_a, U_b = float(U0), float(U0) * 1.01
+        s_a = self.exact_eigenvalue(U_a, 1j * omega0, lift)
+        s_b = self.exact_eigenvalue(U_b, s_a, lift)
+        for _ in range(check_int("max_iter", max_iter, minimum=1)):
+            if s_b.real == s_a.real:
+                break
+            U_c = U_b - s_b.real * (U_b - U_a) / (s_b.real - s_a.real)
+            s_c = self.exact_eigenvalue(U_c, s_b, lift)
+            U_a, s_a, U_b, s_b = U_b, s_b, U_c, s_c
+            if abs(U_b - U_a) <= tol * U_b:
+                break
+        return U_b, s_b.imag
