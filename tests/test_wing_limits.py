@@ -1,0 +1,97 @@
+"""The wing's two-dimensional limits (docs/wing.md §5).
+
+Independent formulation: the section :class:`~aeroservo.model.descriptor.Model` built in the
+test from the modal integrals, against the wing's strip assembly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from aeroservo.analysis.stability import eigenvalues, stability
+from aeroservo.model.aerodynamics import JONES, RISO_B1_18
+from aeroservo.model.controllers import PressureDifference
+from aeroservo.model.descriptor import Model
+from aeroservo.model.section import Flap, Section
+from aeroservo.model.shapes import cubic_flap
+from aeroservo.model.strips import FlapSegment, ModalBasis, SpanTable, uniform_modes
+from aeroservo.model.wing import SpanController, WingModel
+
+B, EA, CG, M, I_EA = 0.9144, -0.34, -0.14, 35.71, 8.64
+
+
+def _section(omega_y=48.0, omega_alpha=96.0):
+    d = B * (CG - EA)
+    return Section(B, EA, CG, M, I_EA - M * d * d, omega_y, omega_alpha, rho=1.225)
+
+
+def test_one_strip_rigid_modes_is_the_section():
+    # A wing of one strip whose modes are rigid heave and rigid pitch (w = 1, θ = 1 along the
+    # span), with a full-span flap and a Δp controller, is the section times the span L:
+    # the structural rows of E, A, B are L times the section's, every other row equal.
+    L = 2.5
+    sec = _section()
+    flap = Flap(cubic_flap(0.6, 1.0), 150.0, 0.02, 0.3, 0.2, 0.01)
+    ctrl = PressureDifference(0.4, 0.2)
+    ref = Model(sec, flap, RISO_B1_18, ctrl, t_half=0.002)
+    table = SpanTable.uniform(L, 2 * B, (1 + EA) / 2, (1 + CG) / 2, M, I_EA, 1e6, 1e6)
+    r = np.array([0.0, L])
+    ms, _, ks, _ = ref.structure
+    modes = ModalBasis(
+        r,
+        np.array([[1.0, 0.0], [1.0, 0.0]]),
+        np.array([[0.0, 1.0], [0.0, 1.0]]),
+        L * np.array([[sec.m, -sec.S_alpha], [-sec.S_alpha, sec.I_ea]]),
+        L * np.diag([sec.k_y, sec.k_alpha]),
+        names=("heave", "pitch"),
+    )
+    wing = WingModel(
+        table,
+        modes,
+        indicial=RISO_B1_18,
+        flaps=(FlapSegment(0.0, L, flap, t_half=0.002),),
+        controllers=(SpanController(ctrl, 1.0),),
+        n_strips=1,
+    )
+    U = np.array([30.0, 80.0, 150.0])
+    Ew, Aw, Bw = wing.descriptor(U)
+    Es, As, Bs = ref.descriptor(U)
+    scale = np.ones(ref.n_states)
+    scale[: ref.nq] = L
+    for W, S in ((Ew, Es), (Aw, As), (Bw, Bs)):
+        np.testing.assert_allclose(W, scale[:, None] * S, rtol=1e-13, atol=1e-12 * np.abs(S).max())
+    np.testing.assert_allclose(
+        np.sort_complex(eigenvalues(wing, U)), np.sort_complex(eigenvalues(ref, U)), rtol=1e-10
+    )
+
+
+def test_uniform_wing_one_shape_is_the_typical_section():
+    # Bending and torsion of one spanwise shape f(r) (the first clamped-free bending shape):
+    # every modal integral is I_ff = Σ Δr f² times the section's, so the wing's flutter and
+    # divergence are those of the typical section with the modal-weighted stiffnesses.
+    table = SpanTable.uniform(6.096, 2 * B, (1 + EA) / 2, (1 + CG) / 2, M, I_EA, 9.77e6, 0.987e6)
+    f = uniform_modes(table, 1, 0)
+    wing0 = WingModel(table, f, indicial=JONES, n_strips=12)
+    wf = f.at(wing0.strips.r)[0][:, 0]
+    I_ff = float(np.sum(wing0.strips.dr * wf**2))
+    sec = _section(48.0, 96.0)
+    w2 = np.column_stack([f.w[:, 0], 0 * f.w[:, 0]])
+    t2 = np.column_stack([0 * f.w[:, 0], f.w[:, 0]])
+    modes = ModalBasis(
+        f.r,
+        w2,
+        t2,
+        I_ff * np.array([[sec.m, -sec.S_alpha], [-sec.S_alpha, sec.I_ea]]),
+        I_ff * np.diag([sec.k_y, sec.k_alpha]),
+        names=("bending 1", "torsion 1"),
+    )
+    wing = WingModel(table, modes, indicial=JONES, n_strips=12)
+    ref = Model(sec, None, JONES)
+    lam_w = eigenvalues(wing, [120.0])[0]
+    for lam in eigenvalues(ref, [120.0])[0]:
+        assert np.min(np.abs(lam_w - lam)) < 1e-9 * abs(lam)
+    rw, rs = stability(wing, (20, 400), 40), stability(ref, (20, 400), 40)
+    assert rw.flutter_speed == pytest.approx(rs.flutter_speed, rel=1e-8)
+    assert rw.flutter.frequency == pytest.approx(rs.flutter.frequency, rel=1e-8)
+    assert wing.divergence_speed() == pytest.approx(sec.divergence_speed(), rel=1e-12)
