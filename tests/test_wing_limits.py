@@ -51,7 +51,7 @@ def test_one_strip_rigid_modes_is_the_section():
         modes,
         indicial=RISO_B1_18,
         flaps=(FlapSegment(0.0, L, flap, t_half=0.002),),
-        controllers=(SpanController(ctrl, 1.0),),
+        controllers=(SpanController(ctrl, L / 2),),  # at the strip centre
         n_strips=1,
     )
     U = np.array([30.0, 80.0, 150.0])

@@ -56,7 +56,8 @@ class SpanController:
         ``PressureDifference`` of the section; its ``flap`` field picks the chordwise mode(s)
         of the segment it drives.
     r : float
-        Sensor span station [m]: the sensor reads the strip that contains ``r``.
+        Sensor span station [m]: the motion there, with the wake lag states of the strip
+        that contains ``r`` (docs/wing.md §4).
     segment : int
         The flap segment it drives.
     """
@@ -194,10 +195,37 @@ class WingModel:
     def nq(self) -> int:
         return self.nm + self.nf
 
+    @cached_property
+    def _wake_sensors(self) -> tuple:
+        """Indices of the controllers whose sensor reads the wake (Δp) off every strip
+        centre: each has its own wake lag states, a strip of zero width at its station
+        (docs/wing.md §4); a sensor at a strip centre reads that strip's."""
+        return tuple(
+            i
+            for i, c in enumerate(self.controllers)
+            if "dp" in c.controller.signals and self._centre_strip(c.r) is None
+        )
+
+    def _centre_strip(self, r):
+        hit = np.nonzero(np.abs(self.strips.r - r) <= 1e-12 * self.table.length)[0]
+        return int(hit[0]) if hit.size else None
+
+    def _sensor_wake(self, i):
+        """The wake (strip or sensor) whose lag states controller ``i``'s sensor reads."""
+        if i in self._wake_sensors:
+            return self.strips.n + self._wake_sensors.index(i)
+        s = self._centre_strip(self.controllers[i].r)
+        return 0 if s is None else s
+
+    @property
+    def n_wakes(self) -> int:
+        """Sections with wake lag states: the strips and the Δp sensors."""
+        return self.strips.n + len(self._wake_sensors)
+
     @property
     def nz(self) -> int:
-        """Wake lag states (all strips)."""
-        return self.strips.n * self.indicial.n
+        """Wake lag states (all strips and Δp sensors)."""
+        return self.n_wakes * self.indicial.n
 
     @cached_property
     def lag_flaps(self) -> tuple:
@@ -238,9 +266,9 @@ class WingModel:
     @property
     def state_names(self) -> list:
         names = [f"{d}_dot" for d in self.dof_names] + list(self.dof_names)
-        names += [
-            f"z{i + 1}_s{s + 1}" for s in range(self.strips.n) for i in range(self.indicial.n)
-        ]
+        ni = self.indicial.n
+        names += [f"z{i + 1}_s{s + 1}" for s in range(self.strips.n) for i in range(ni)]
+        names += [f"z{i + 1}_p{s + 1}" for s in range(len(self._wake_sensors)) for i in range(ni)]
         return names + [f"beta_ctrl{j + 1}" for j in self.lag_flaps]
 
     @property
@@ -297,30 +325,35 @@ class WingModel:
         """``(w, θ)`` of every mode at the strips, each ``(n_strips, nm)``."""
         return self.modes.at(self.strips.r)
 
-    def _T(self, s, segment, cover=1.0):
-        """``T_s``: the section coordinates ``[y, α, β..]`` of strip ``s`` from the wing's q."""
+    def _T(self, s, segment, cover=1.0, r=None):
+        """``T_s``: the section coordinates ``[y, α, β..]`` of strip ``s`` from the wing's q
+        (the shapes at station ``r`` if given, else at the strip's centre)."""
         nfs = 0 if segment < 0 else self.flaps[segment].nf
         T = np.zeros((2 + nfs, self.nq))
-        w, th = self._shapes
-        T[0, : self.nm] = w[s]
-        T[1, : self.nm] = th[s]
+        if r is None:
+            w, th = (x[s] for x in self._shapes)
+        else:
+            w, th = (x[0] for x in self.modes.at([r]))
+        T[0, : self.nm] = w
+        T[1, : self.nm] = th
         if nfs:
             off = self.nm + self._flap_offsets[0][segment]
             T[2:, off : off + nfs] = cover * np.eye(nfs)
         return T
 
-    def _P(self, s, segment, cover=1.0):
-        """Section basis of strip ``s`` -> the wing's basis (docs/wing.md (W.8))."""
-        Bs = self._strip_models[s].basis if segment == self.strips.segment[s] else None
+    def _P(self, s, segment, cover=1.0, r=None, wake=None):
+        """Section basis of strip ``s`` -> the wing's basis (docs/wing.md (W.8)); the
+        section's lag states are those of wake ``wake`` (default the strip's own)."""
         nfs = 0 if segment < 0 else self.flaps[segment].nf
-        Bs = Bs or Basis(2 + nfs, self.indicial.n, max(nfs, 1))
+        Bs = Basis(2 + nfs, self.indicial.n, max(nfs, 1))
+        s_z = s if wake is None else wake
         Bw = self.basis
-        T = self._T(s, segment, cover)
+        T = self._T(s, segment, cover, r)
         P = np.zeros((Bs.size, Bw.size))
         for a, c in ((Bs.qdd, Bw.qdd), (Bs.qd, Bw.qd), (Bs.q, Bw.q)):
             P[a, c] = T
         nz = self.indicial.n
-        P[Bs.z, Bw.z.start + s * nz : Bw.z.start + (s + 1) * nz] = np.eye(nz)
+        P[Bs.z, Bw.z.start + s_z * nz : Bw.z.start + (s_z + 1) * nz] = np.eye(nz)
         P[Bs.wg, Bw.wg] = 1.0
         if nfs:
             j0 = self._flap_offsets[0][segment]
@@ -373,39 +406,59 @@ class WingModel:
         U = as_speeds(U)
         Bw, k = self.basis, U.size
         F = np.zeros((k, self.nq, Bw.size))
-        w34 = np.zeros((k, self.strips.n, Bw.size))
+        w34 = np.zeros((k, self.n_wakes, Bw.size))
         for s, sm in enumerate(self._strip_models):
             T, P = self._maps[s]
             r = sm.rows(U)
             F += self.strips.dr[s] * np.einsum("iq,kqa,ab->kib", T.T, r["F"], P)
             w34[:, s] = r["w34"] @ P
         beta_set = np.zeros((k, self.nf, Bw.size))
-        for c in self.controllers:
+        for i, c in enumerate(self.controllers):
             j0 = self._flap_offsets[0][c.segment]
             w = c.controller.weights(self.flaps[c.segment].nf)
-            beta_set[:, j0 : j0 + w.size] += w[None, :, None] * self._sensor_row(c, U)[:, None]
+            row, w34_p = self._sensor_row(i, U)
+            beta_set[:, j0 : j0 + w.size] += w[None, :, None] * row[:, None]
+            if w34_p is not None:
+                w34[:, self.strips.n + self._wake_sensors.index(i)] = w34_p
         beta_cmd = beta_set.copy()
         for j in range(self.nf):
             beta_cmd[:, j, Bw.boff + j] += 1.0
         return {"F": F, "w34": w34, "beta_set": beta_set, "beta_cmd": beta_cmd}
 
-    def _sensor_strip(self, r):
-        edges = np.concatenate([[0.0], np.cumsum(self.strips.dr)])
-        return int(min(np.searchsorted(edges, r, side="right") - 1, self.strips.n - 1))
-
     def _sensor_models(self, c):
-        """(rows model, its segment, its cover, gain model) of a span controller's strip."""
-        s = self._sensor_strip(c.r)
-        own = int(self.strips.segment[s])
-        gain_model = self._section_model(s, c.segment)
-        if own >= 0:
-            return s, self._strip_models[s], own, 1.0, gain_model
-        return s, gain_model, c.segment, 0.0, gain_model
+        """``(rows model, its segment, its cover, gain model)`` of a span controller: the
+        section at the sensor station with the flap that covers it (or, with cover 0, the
+        driven segment's), and the section there with the driven segment's flap."""
+        own = -1
+        for j, g in enumerate(self.flaps):
+            if g.r_start <= c.r <= g.r_end:
+                own = j
+                break
 
-    def _sensor_row(self, c, U):
-        """``Σ gain · signal`` of one span controller over the wing's basis, (k, size)."""
-        s, sm, seg, cover, gm = self._sensor_models(c)
-        P = self._P(s, seg, cover)
+        def model(seg):
+            return Model(
+                self.section_at(c.r),
+                self.flaps[seg].flap,
+                self.indicial,
+                acceleration_terms=self.acceleration_terms,
+            )
+
+        gain_model = model(c.segment)
+        if own >= 0:
+            return (gain_model if own == c.segment else model(own)), own, 1.0, gain_model
+        return gain_model, c.segment, 0.0, gain_model
+
+    def _sensor_P(self, i):
+        c = self.controllers[i]
+        _, seg, cover, _ = self._sensor_models(c)
+        return self._P(0, seg, cover, c.r, self._sensor_wake(i))
+
+    def _sensor_row(self, i, U):
+        """``(Σ gain · signal, w34 at the sensor or None)`` of span controller ``i`` over the
+        wing's basis, each (k, size)."""
+        c = self.controllers[i]
+        sm, seg, cover, gm = self._sensor_models(c)
+        P = self._sensor_P(i)
         rows = sm.rows(U)
         out = np.zeros((U.size, sm.basis.size))
         ctrl = c.controller
@@ -420,7 +473,12 @@ class WingModel:
                 i = sm.dof_names.index(name)
                 r[:, (sm.basis.qd if sig.endswith("_dot") else sm.basis.q).start + i] = 1.0
             out += g[:, None] * r
-        return out @ P
+        return out @ P, (rows["w34"] @ P if i in self._wake_sensors else None)
+
+    @cached_property
+    def _wake_half_chords(self):
+        b = [sm.section.b for sm in self._strip_models]
+        return b + [self.section_at(self.controllers[i].r).b for i in self._wake_sensors]
 
     # ------------------------------------------------------------------ descriptor form
     @cached_property
@@ -470,8 +528,8 @@ class WingModel:
         nzs = self.indicial.n
         if nzs:
             Ai, bi = np.asarray(self.indicial.A), np.asarray(self.indicial.b)
-            for s, sm in enumerate(self._strip_models):
-                rate = (U[:, None] / sm.section.b) * bi  # (k, nz)
+            for s, b in enumerate(self._wake_half_chords):
+                rate = (U[:, None] / b) * bi  # (k, nz)
                 Zr = (rate * Ai)[:, :, None] * rows["w34"][:, s][:, None, :]
                 cz = Bw.z.start + s * nzs
                 Zr[:, :, cz : cz + nzs] -= rate[:, :, None] * np.eye(nzs)
@@ -600,8 +658,8 @@ class WingModel:
 
     def _sensor_vector(self, c, U, s, lift):
         """``Σ gain · signal(s)`` of a span controller as a row over the wing's q."""
-        i, sm, seg, cover, gm = self._sensor_models(c)
-        T = self._T(i, seg, cover)
+        sm, seg, cover, gm = self._sensor_models(c)
+        T = self._T(0, seg, cover, c.r)
         ctrl = c.controller
         Ua = np.array([U])
         out = np.zeros(sm.nq, dtype=complex)

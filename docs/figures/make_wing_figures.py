@@ -1,0 +1,110 @@
+"""Regenerate the wing chapter's figures (docs/wing.md), from the repository root.
+
+    python docs/figures/make_wing_figures.py
+
+Goland wing (Goland 1945): coupled mode shapes, the flutter mode, and the flutter speed
+against the span position and gain of a Δp-controlled flap segment.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+
+import numpy as np
+from matplotlib.figure import Figure
+from scipy.linalg import eigh
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
+
+from aeroservo.analysis.stability import stability  # noqa: E402
+from aeroservo.model.aerodynamics import JONES  # noqa: E402
+from aeroservo.model.controllers import PressureDifference  # noqa: E402
+from aeroservo.model.section import Flap  # noqa: E402
+from aeroservo.model.shapes import cubic_flap  # noqa: E402
+from aeroservo.model.strips import FlapSegment, SpanTable, uniform_modes  # noqa: E402
+from aeroservo.model.wing import SpanController, WingModel  # noqa: E402
+from aeroservo.plotting.style import OKABE_ITO  # noqa: E402
+
+GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
+B = 0.9144
+COLOURS = [OKABE_ITO[k] for k in ("blue", "orange", "bluish green", "vermillion", "reddish purple")]
+
+
+def _save(fig, name):
+    fig.savefig(os.path.join(HERE, f"{name}.png"), dpi=110)
+    print("wrote", name)
+
+
+def mode_shapes():
+    basis = uniform_modes(GOLAND, 6, 4)
+    lam, V = eigh(basis.stiffness, basis.mass)
+    fig = Figure(figsize=(8, 3.4), layout="constrained")
+    ax_w, ax_t = fig.subplots(1, 2, sharex=True)
+    for j in range(4):
+        w, th = basis.w @ V[:, j], basis.theta @ V[:, j]
+        k = np.argmax(np.abs(w / B) + np.abs(th))
+        sc = 1.0 / (w[k] / B if abs(w[k] / B) > abs(th[k]) else th[k])
+        lab = f"{np.sqrt(lam[j]):.2f} rad/s"
+        ax_w.plot(basis.r, sc * w / B, color=COLOURS[j], label=lab)
+        ax_t.plot(basis.r, sc * th, color=COLOURS[j], label=lab)
+    ax_w.set(xlabel="span r [m]", ylabel="bending w / b", title="bending")
+    ax_t.set(xlabel="span r [m]", ylabel="twist θ [rad]", title="twist")
+    ax_t.legend(loc="lower left", fontsize=8, frameon=False)
+    _save(fig, "wing_goland_modes")
+
+
+def flutter_mode():
+    w = WingModel(GOLAND, uniform_modes(GOLAND, 4, 3), indicial=JONES, n_strips=10)
+    r = stability(w, (20, 250), 60)
+    f = r.flutter
+    q = f.eigenvector[w.nq : 2 * w.nq]  # displacement states
+    W, T = w.modes.w @ q[: w.nm], w.modes.theta @ q[: w.nm]
+    ref = W[-1] / B
+    W, T = W / (B * ref), T / ref
+    fig = Figure(figsize=(8, 3.4), layout="constrained")
+    ax_a, ax_p = fig.subplots(1, 2, sharex=True)
+    for y, lab, c in ((W, "bending w / b", COLOURS[0]), (T, "twist θ [rad]", COLOURS[1])):
+        ax_a.plot(w.modes.r, np.abs(y), color=c, label=lab)
+        ax_p.plot(w.modes.r[1:], np.degrees(np.angle(y[1:])), color=c, label=lab)
+    ax_a.set(xlabel="span r [m]", ylabel="amplitude (tip bending = 1)")
+    ax_a.set_title(f"flutter mode, {f.U:.1f} m/s, {f.frequency:.1f} rad/s", fontsize=10)
+    ax_p.set(xlabel="span r [m]", ylabel="phase [deg]")
+    ax_a.legend(loc="upper left", fontsize=8, frameon=False)
+    _save(fig, "wing_goland_flutter_mode")
+
+
+def flap_placement():
+    flap = Flap.from_mass_distribution(
+        cubic_flap(0.6, 1.0), B, 2 * np.pi * 100, Flap.linear_density(1.5, B, 0.6, 1.0, 1.0)
+    )
+    base = WingModel(GOLAND, uniform_modes(GOLAND, 3, 2), indicial=JONES, n_strips=8)
+    centres = np.linspace(0.75, 6.096 - 0.75, 9)
+    gains = (0.0, -0.5, -1.0, -1.5, -2.0)
+    fig = Figure(figsize=(6.4, 4.0), layout="constrained")
+    ax = fig.subplots()
+    rows = []
+    for j, A in enumerate(gains):
+        U = []
+        for rc in centres:
+            seg = FlapSegment(rc - 0.75, rc + 0.75, flap)
+            ctrl = (SpanController(PressureDifference(A, -0.8), rc),) if A else ()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                res = stability(base.replace(flaps=(seg,), controllers=ctrl), (20, 400), 60)
+            U.append(res.flutter_speed)
+            rows.append((A, rc, res.flutter_speed, res.flutter.frequency, res.flutter.mode))
+        ax.plot(centres, U, "o-", color=COLOURS[j], label=f"A_Δp = {A:g}")
+    ax.set(xlabel="flap segment centre r [m] (1.5 m long)", ylabel="flutter speed [m/s]")
+    ax.legend(loc="lower right", fontsize=8, frameon=False)
+    _save(fig, "wing_goland_flap_placement")
+    for row in rows:
+        print("%5.2f %5.3f %8.2f %8.2f %s" % row)
+
+
+if __name__ == "__main__":
+    mode_shapes()
+    flutter_mode()
+    flap_placement()
