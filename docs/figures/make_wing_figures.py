@@ -30,7 +30,10 @@ from aeroservo.plotting.style import OKABE_ITO  # noqa: E402
 
 GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
 B = 0.9144
-COLOURS = [OKABE_ITO[k] for k in ("blue", "orange", "bluish green", "vermillion", "reddish purple")]
+COLOURS = [
+    OKABE_ITO[k]
+    for k in ("black", "blue", "orange", "bluish green", "vermillion", "reddish purple")
+]
 
 
 def _save(fig, name):
@@ -82,7 +85,7 @@ def flap_placement():
     )
     base = WingModel(GOLAND, uniform_modes(GOLAND, 3, 2), indicial=JONES, n_strips=8)
     centres = np.linspace(0.75, 6.096 - 0.75, 9)
-    gains = (0.0, -0.5, -1.0, -1.5, -2.0)
+    gains = (0.0, -0.25, -0.5, -0.75, -1.0, -1.25)
     fig = Figure(figsize=(6.4, 4.0), layout="constrained")
     ax = fig.subplots()
     rows = []
@@ -94,14 +97,25 @@ def flap_placement():
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 res = stability(base.replace(flaps=(seg,), controllers=ctrl), (20, 400), 60)
-            U.append(res.flutter_speed)
-            rows.append((A, rc, res.flutter_speed, res.flutter.frequency, res.flutter.mode))
+            # the upper end of the stable interval that holds 100 m/s (the Δp loop can be
+            # unstable at low speed in the flap mode, where its gain ∝ 1/U0² is large)
+            up = [
+                iv.upper
+                for iv in res.stable_intervals
+                if (iv.lower is None or iv.lower.U < 100) and iv.upper and iv.upper.U > 100
+            ]
+            U.append(up[0].U if up else np.nan)
+            low = res.flutter.U if res.flutter.U < 100 else None
+            rows.append((A, round(rc, 3), round(U[-1], 2), up and round(up[0].frequency, 2), low))
         ax.plot(centres, U, "o-", color=COLOURS[j], label=f"A_Δp = {A:g}")
-    ax.set(xlabel="flap segment centre r [m] (1.5 m long)", ylabel="flutter speed [m/s]")
-    ax.legend(loc="lower right", fontsize=8, frameon=False)
+    ax.set(
+        xlabel="flap segment centre r [m] (segment 1.5 m long)",
+        ylabel="flutter speed above 100 m/s [m/s]",
+    )
+    ax.legend(loc="upper left", fontsize=8, frameon=False)
     _save(fig, "wing_goland_flap_placement")
     for row in rows:
-        print("%5.2f %5.3f %8.2f %8.2f %s" % row)
+        print(" ".join(str(x) for x in row))
 
 
 if __name__ == "__main__":
