@@ -80,3 +80,43 @@ def test_hale_flutter_and_divergence():
     assert om == pytest.approx(22.61, rel=0.015)
     assert w.divergence_speed() == pytest.approx(37.29, rel=0.005)
     assert r.divergence_speed == pytest.approx(w.divergence_speed(), rel=1e-6)
+
+
+def test_uniform_modes_closed_form_uncoupled():
+    # cg on the elastic axis: the basis is the beam's own modes, ω = (β_n L)² √(EI/(m L⁴))
+    # with β_n L = 1.8751, 4.6941, 7.8548 and ω = (2n-1)π/2 √(GJ/(I L²)).
+    basis = uniform_modes(HALE, 3, 2)
+    L = 16.0
+    bend = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613]) ** 2
+    bend *= math.sqrt(2e4 / (0.75 * L**4))
+    tors = np.array([0.5, 1.5]) * math.pi * math.sqrt(1e4 / (0.1 * L**2))
+    np.testing.assert_allclose(basis.frequencies(), np.sort(np.r_[bend, tors]), rtol=1e-12)
+    M = basis.mass
+    np.testing.assert_allclose(M, np.diag(np.diag(M)), atol=1e-12 * M.max())
+
+
+def test_goland_converged_in_modes_and_strips():
+    # Fast version of the study below: 3+2 against 4+3 modes, 4 against 8 Gauss strips.
+    def flutter(nb, nt, ns):
+        w = WingModel(GOLAND, uniform_modes(GOLAND, nb, nt), indicial=JONES, n_strips=ns)
+        r = stability(w, (100, 200), 20)
+        return r.flutter_speed, r.flutter.frequency
+
+    ref = np.array(flutter(4, 3, 8))
+    np.testing.assert_allclose(flutter(3, 2, 8), ref, rtol=2e-5)
+    np.testing.assert_allclose(flutter(4, 3, 4), ref, rtol=5e-5)
+
+
+@pytest.mark.slow
+def test_goland_convergence_study():
+    # Midpoint strips converge as n⁻² (the error falls 4x per doubling), Gauss strips to
+    # 1e-6 by 8 strips; the exact-C(k) flutter point converges with them.
+    def flutter(ns, rule):
+        w = WingModel(GOLAND, uniform_modes(GOLAND, 4, 3), indicial=JONES, n_strips=ns, rule=rule)
+        r = stability(w, (100, 200), 20)
+        return r.flutter_speed
+
+    ref = flutter(16, "gauss")
+    assert abs(flutter(8, "gauss") / ref - 1) < 1e-6
+    err = [abs(flutter(n, "midpoint") - ref) for n in (4, 8, 16)]
+    assert 3.0 < err[0] / err[1] < 5.0 and 3.0 < err[1] / err[2] < 5.0
