@@ -5,6 +5,8 @@ The package is in layers, each importing only from those below it:
 
 * :mod:`aeroservo.model` – shapes, section, structure, aerodynamics, integrals, controllers,
   the descriptor and its Laurent pencil, the python-control blocks and the plant;
+* :mod:`aeroservo.files` – section files read into models and written back (beside the
+  model layer: the model does no I/O);
 * :mod:`aeroservo.analysis` – stability over the flow speed and over a gain, sweeps, loci,
   tuning, gust loads, time marching;
 * :mod:`aeroservo.paper` – the reference section and Table 1, the studies, the published

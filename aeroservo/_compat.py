@@ -1,7 +1,8 @@
 """Import paths of release 0.1 (flat modules), kept working for one release.
 
 ``import aeroservo.section`` and the like still work and warn with a
-:class:`DeprecationWarning` naming the new module; see ``CHANGELOG.md``.
+:class:`DeprecationWarning` naming the new module; see ``CHANGELOG.md``.  So does
+``aeroservo.model.sectionfile``, now the package :mod:`aeroservo.files`.
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ OLD_MODULES = {
     "studies": ("paper.studies",),
     "validation": ("paper.validation",),
     "theodorsen": ("paper.theodorsen",),
+    # release 0.2: the section files left the model layer
+    "model.sectionfile": ("files",),
 }
 
 

@@ -33,7 +33,7 @@ import sys
 from pathlib import Path
 
 #: Public subpackages documented after the top-level namespace, in this order.
-SUBPACKAGES = ("model", "analysis", "paper", "plotting")
+SUBPACKAGES = ("model", "files", "analysis", "paper", "plotting")
 
 PACKAGE = "aeroservo"
 DEFAULT_OUTPUT = Path(__file__).resolve().parent / "api.md"

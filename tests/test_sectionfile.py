@@ -16,6 +16,17 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aeroservo.errors import SectionFileError
+from aeroservo.files import (
+    FILE_PARAMETERS,
+    Case,
+    dump_case,
+    dumps_case,
+    example_path,
+    examples,
+    load_case,
+    loads_case,
+    template,
+)
 from aeroservo.model import (
     FLAT_PLATE,
     JONES,
@@ -33,17 +44,6 @@ from aeroservo.model import (
     Section,
     cubic_flap,
     hinged_flap,
-)
-from aeroservo.model.sectionfile import (
-    FILE_PARAMETERS,
-    Case,
-    dump_case,
-    dumps_case,
-    example_path,
-    examples,
-    load_case,
-    loads_case,
-    template,
 )
 from aeroservo.paper.reference import CONFIGURATIONS, reference_model
 
@@ -406,7 +406,7 @@ def _field(obj, path):
 @pytest.mark.parametrize("key", sorted(FILE_PARAMETERS))
 def test_file_keys_address_the_same_model_field(key):
     from aeroservo.analysis.sweeps import set_parameter
-    from aeroservo.model.sectionfile import model_parameter
+    from aeroservo.files import model_parameter
 
     table, k = key.split(".")
     config = {
@@ -855,3 +855,28 @@ def test_the_documented_two_mode_tables_are_the_example():
     aero = "\n[aerodynamics]" + t.split("\n[aerodynamics]", 1)[1].split("\n[[controller]]")[0]
     case = loads_case(head + snippet + aero + "\n[sweep]" + t.split("\n[sweep]", 1)[1])
     assert case == load_case(example_path("two_flap_modes"))
+
+
+# ------------------------------------------------------------------ the old import path
+def test_old_module_path_warns_and_gives_the_same_functions():
+    # the section files left the model layer; the 0.1 path still imports, with a warning
+    import importlib
+    import sys
+
+    import aeroservo.files as files
+
+    sys.modules.pop("aeroservo.model.sectionfile", None)
+    with pytest.warns(DeprecationWarning, match="aeroservo.files"):
+        old = importlib.import_module("aeroservo.model.sectionfile")
+    assert old.load_case is files.load_case and old.FILE_PARAMETERS is files.FILE_PARAMETERS
+
+
+def test_model_layer_does_no_io():
+    # the model layer's modules neither open files nor import the files layer
+    import pathlib
+
+    model = pathlib.Path(__file__).resolve().parents[1] / "aeroservo" / "model"
+    for path in model.glob("*.py"):
+        text = path.read_text()
+        assert "open(" not in text and "tomllib" not in text, path.name
+        assert "aeroservo.files" not in text and "..files" not in text, path.name
