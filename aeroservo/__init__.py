@@ -32,8 +32,10 @@ _LAZY = {
     # model
     "Section": "model.section",
     "Flap": "model.section",
+    "Flaps": "model.section",
     "typical_section": "model.section",
     "ModeShape": "model.shapes",
+    "CombinedShape": "model.shapes",
     "FunctionShape": "model.shapes",
     "PolynomialShape": "model.shapes",
     "SampledShape": "model.shapes",
@@ -53,6 +55,14 @@ _LAZY = {
     "plant": "model.plant",
     "blocks": "model.blocks",
     "closed_loop": "model.blocks",
+    # files
+    "Case": "files.schema",
+    "load_case": "files.reader",
+    "loads_case": "files.reader",
+    "dump_case": "files.writer",
+    "dumps_case": "files.writer",
+    "examples": "files.examples",
+    "example_path": "files.examples",
     # analysis
     "stability": "analysis.stability",
     "stability_many": "analysis.stability",
