@@ -880,3 +880,40 @@ def test_model_layer_does_no_io():
         text = path.read_text()
         assert "open(" not in text and "tomllib" not in text, path.name
         assert "aeroservo.files" not in text and "..files" not in text, path.name
+
+
+# ------------------------------------------------------------------ wrong kinds of argument
+@pytest.mark.parametrize(
+    ("call", "param"),
+    [
+        (lambda: load_case(42), "path"),
+        (lambda: load_case(None), "path"),
+        (lambda: loads_case(42), "text"),
+        (lambda: loads_case(b"[section]"), "text"),
+        (lambda: loads_case("", path=3), "path"),
+        (lambda: dumps_case(42), "case_or_model"),
+        (lambda: dump_case(reference_model("dp_08"), 3.5), "path"),
+        (lambda: dumps_case(reference_model("dp_08"), sample=2.5), "sample"),
+    ],
+)
+def test_wrong_argument_kind_is_a_type_error_naming_the_parameter(call, param):
+    with pytest.raises(TypeError, match=rf"^{param} must be"):
+        call()
+
+
+def test_a_path_object_given_as_text_points_at_load_case(tmp_path):
+    with pytest.raises(TypeError, match="load_case"):
+        loads_case(tmp_path / "x.toml")
+
+
+def test_a_polynomial_shapes_unit_is_only_a_label():
+    # the coefficients are ū per unit β whatever the label; the matrices must not change
+    text = template()
+    text = text.replace('type = "cubic"', 'type = "polynomial"').replace(
+        "angle_deg = 1.0", "coeffs = [0.0, 0.0, 0.0, -0.436]"
+    )
+    a = loads_case(text).model
+    b = loads_case(text.replace("coeffs = [0.0,", 'unit = "deg"\ncoeffs = [0.0,')).model
+    assert a.flap.shape.unit == "rad" and b.flap.shape.unit == "deg"
+    for x, y in zip(a.descriptor([50.0]), b.descriptor([50.0])):
+        np.testing.assert_array_equal(x, y)

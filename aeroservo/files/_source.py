@@ -4,6 +4,7 @@ table and key (used by :mod:`aeroservo.files.reader`)."""
 from __future__ import annotations
 
 import math
+import os
 import re
 
 import numpy as np
@@ -15,6 +16,18 @@ TWO_PI = 2.0 * math.pi
 POS = (lambda v: v > 0, "> 0")
 NONNEG = (lambda v: v >= 0, ">= 0")
 CHORD = (lambda v: -1 < v < 1, "inside the chord, -1 < value < 1")
+
+
+def file_name(name, value):
+    """``value`` as a ``str`` file name; ``TypeError`` naming the parameter if it is none."""
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if not isinstance(value, str):
+        raise TypeError(
+            f"{name} must be a file name (a str or os.PathLike), got {type(value).__name__} "
+            f"{value!r}"
+        )
+    return value
 
 
 class Src:

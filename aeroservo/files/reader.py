@@ -19,7 +19,7 @@ from ..model.descriptor import Model
 from ..model.section import Section, typical_section
 from ..model.sensors import constant_pressure_point
 from ._flaps import read_flaps, tables
-from ._source import CHORD, NONNEG, POS, Src, Table, wrap
+from ._source import CHORD, NONNEG, POS, Src, Table, file_name, wrap
 from .schema import CONTROLLERS, INDICIAL_ALIASES, NAMED_INDICIAL, TABLES, Case
 
 __all__ = ["load_case", "loads_case"]
@@ -206,7 +206,24 @@ def loads_case(text, path="<string>") -> Case:
     Returns
     -------
     Case
+
+    Raises
+    ------
+    TypeError
+        If ``text`` is not a ``str`` or ``path`` not a ``str`` or path-like.
+    SectionFileError
+        (a ``ValueError``) naming the file, line, table, key, value and what is allowed.
     """
+    if not isinstance(text, str):
+        raise TypeError(
+            f"text must be the TOML text of a section file (a str), got {type(text).__name__}"
+            + (
+                "; to read a file by name use load_case(path)"
+                if isinstance(text, os.PathLike)
+                else ""
+            )
+        )
+    path = file_name("path", path)
     try:
         import tomllib
     except ModuleNotFoundError:  # pragma: no cover - Python 3.10
@@ -314,10 +331,12 @@ def load_case(path) -> Case:
 
     Raises
     ------
+    TypeError
+        If ``path`` is not a ``str`` or path-like.
     SectionFileError
         (a ``ValueError``) naming the file, line, table, key, value and what is allowed.
     """
-    path = os.fspath(path)
+    path = file_name("path", path)
     try:
         with open(path, "rb") as fh:
             raw = fh.read()

@@ -12,7 +12,7 @@ from ..model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from ..model.descriptor import Model
 from ..model.section import Flaps
 from ..model.shapes import FunctionShape, PolynomialShape, SampledShape
-from ._source import TWO_PI
+from ._source import TWO_PI, file_name
 from .schema import COUPLINGS, MATRIX_KEYS, NAMED_INDICIAL, Case
 
 __all__ = ["dump_case", "dumps_case"]
@@ -127,10 +127,16 @@ def dumps_case(case_or_model, *, sample=None) -> str:
     -------
     str
     """
+    if sample is not None and (isinstance(sample, bool) or not isinstance(sample, int)):
+        raise TypeError(f"sample must be an integer number of points, got {sample!r}")
+    if sample is not None and sample < 4:
+        raise ValueError(f"sample={sample!r} must be >= 4 points (a cubic spline)")
     case = case_or_model if isinstance(case_or_model, Case) else None
     model = case.model if case else case_or_model
     if not isinstance(model, Model):
-        raise TypeError(f"expected a Case or a Model, got {type(case_or_model).__name__}")
+        raise TypeError(
+            f"case_or_model must be a Case or a Model, got {type(case_or_model).__name__}"
+        )
     s = model.section
     out = ["# aeroservo section file (docs/theory.md §1-§6, §12); written by dump_case", ""]
     if model.name:
@@ -223,6 +229,11 @@ def dump_case(case_or_model, path, *, sample=None) -> None:
         The file to write (``.toml``).
     sample : int, optional
         Number of points to sample a :class:`FunctionShape` at.
-    """
 
+    Raises
+    ------
+    TypeError
+        If ``path`` is not a ``str`` or path-like, or ``case_or_model`` is neither.
+    """
+    path = file_name("path", path)
     atomic_write(path, dumps_case(case_or_model, sample=sample))

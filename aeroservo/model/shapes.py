@@ -117,7 +117,9 @@ class PolynomialShape(ModeShape):
     coeffs : sequence of float
         ``c_0, c_1, ...``.  ``c_0`` must be zero (the camberline is continuous at the hinge).
     unit : str
-        What ``β = 1`` means (``'rad'``, ``'deg'``, or any label); informational.
+        What ``β = 1`` means (``'rad'``, ``'deg'``, or any label): only a label, shown in
+        tables.  It changes no number: the coefficients already are ``ū`` per unit ``β``
+        (:func:`hinged_flap` scales them by π/180 for ``'deg'``).
     """
 
     eps_hp: float
