@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from aeroservo.errors import SectionFileError
@@ -196,14 +196,20 @@ def test_case_carries_the_sweep(tmp_path):
 _f = st.floats
 
 
-def _random_flap(draw, shape):
-    """A flap of ``shape`` with drawn frequency [rad/s], modal mass, Ins, Ims and damping."""
+def _random_flap(draw, shape, section):
+    """A flap of ``shape`` with drawn frequency [rad/s], modal mass, Ins, Ims and damping,
+    each inertia term a drawn fraction of the most a flap no heavier than ``section`` has."""
+    umax = float(np.max(np.abs(shape.u(np.linspace(shape.eps_hp, 1.0, 4097)))))
+    m, b = section.m, section.b
+    if umax == 0.0:  # a shape zero on the flap: any terms (nothing to weigh them against)
+        umax, m, b = 1.0, 1.0, 1.0
+    assume(umax * b > 1e-100)  # the modal mass m_mod ~ (b umax)² m must not underflow
     return Flap(
         shape,
         draw(_f(0.0, 2000.0)),
-        draw(_f(1e-8, 1.0)),
-        draw(_f(-1.0, 1.0)),
-        draw(_f(-1.0, 1.0)),
+        draw(_f(1e-8, 0.99)) * m * (b * umax) ** 2,
+        draw(_f(-0.99, 0.99)) * m * umax,
+        draw(_f(-0.99, 0.99)) * m * umax,
         draw(_f(0.0, 0.2)),
     )
 
@@ -253,7 +259,7 @@ def models(draw):
         eps = np.linspace(eps_hp, 1.0, k)
         vals = [0.0] + draw(st.lists(_f(-0.5, 0.5), min_size=k - 1, max_size=k - 1))
         shape = SampledShape(tuple(eps), tuple(vals))
-    flap = _random_flap(draw, shape)
+    flap = _random_flap(draw, shape, section)
     ctrl_kind = draw(st.sampled_from(["none", "heave", "aoa", "dp"]))
     ctrl = None
     if ctrl_kind == "heave":
@@ -599,7 +605,7 @@ def multi_mode_models(draw):
                 ]
             )
         )
-        modes.append(_random_flap(draw, shape))
+        modes.append(_random_flap(draw, shape, sec))
     mm = [f.m_mod for f in modes]
     mass = damping = stiffness = None
     if draw(st.booleans()):
@@ -917,3 +923,66 @@ def test_a_polynomial_shapes_unit_is_only_a_label():
     assert a.flap.shape.unit == "rad" and b.flap.shape.unit == "deg"
     for x, y in zip(a.descriptor([50.0]), b.descriptor([50.0])):
         np.testing.assert_array_equal(x, y)
+
+
+# ------------------------------------------------------------------ inconsistent input
+def _with_flap(flap_lines, m="40.0"):
+    head = template().split("[flap]")[0].replace("m_kg_m = 40.0", f"m_kg_m = {m}")
+    return head + flap_lines + '[flap.shape]\ntype = "cubic"\n'
+
+
+@pytest.mark.parametrize(
+    ("flap", "key", "mass"),
+    [
+        # the flap mass itself: the given mass, or b × the trapezoid of the density
+        ("[flap.mass_distribution]\nmass_kg_m = 600.0\n", "mass_kg_m", "600"),
+        (
+            "[flap.mass_distribution]\neps = [0.8, 1.0]\ndensity_kg_m2 = [1500.0, 1500.0]\n",
+            "density_kg_m2",
+            "150",  # 0.5 m × 0.2 × 1500 kg/m²
+        ),
+        # |Ins| <= max|ū| M, so M >= |Ins| / max|ū| (cubic flap: max|ū| = 0.2 tan 1°)
+        ("Ins_kg_m = -288.0\nIms_kg_m = 0.0\nm_mod_kg_m = 1e-7\n", "Ins_kg_m", None),
+    ],
+)
+def test_a_flap_heavier_than_its_section_is_refused_in_plain_words(flap, key, mass):
+    text = _with_flap("[flap]\nf_fl_Hz = 50.0\n" + flap, m="140.0")
+    with pytest.raises(SectionFileError) as err:
+        loads_case(text)
+    msg = str(err.value)
+    assert f"{key} = " in msg and "m_kg_m = 140 kg/m, which includes the flap" in msg
+    if mass is not None:
+        assert f"the flap weighs {mass} kg/m" in msg
+    else:  # closed form of the bound: |Ins| / max|ū|, max|ū| = (1 - ε_hp) tan(1°)
+        least = 288.0 / (0.2 * math.tan(math.radians(1.0)))
+        assert f"weighs at least {least:.6g} kg/m" in msg
+
+
+def test_a_flap_as_heavy_as_the_section_is_accepted():
+    loads_case(_with_flap("[flap]\nf_fl_Hz = 50.0\n[flap.mass_distribution]\nmass_kg_m = 40.0\n"))
+
+
+def test_the_writer_refuses_a_flap_heavier_than_its_section():
+    ref = reference_model("flap")
+    heavy = ref.replace(flap=ref.flap.replace(Ins=-288.0))
+    with pytest.raises(ValueError, match="more than the whole section"):
+        dumps_case(heavy)
+
+
+@pytest.mark.parametrize(
+    "scales",
+    ["f_alpha_Hz = 5.0", "b_m = 0.3\nf_alpha_Hz = 5.0", "omega_alpha_rad_s = 3.0", "b_m = 0.3"],
+)
+def test_theodorsen_scales_are_all_or_none(scales):
+    text = open(example_path("naca685_two_dof"), encoding="utf-8").read()
+    partial = text.replace("omega_h_ratio = 0.25\n", f"omega_h_ratio = 0.25\n{scales}\n")
+    with pytest.raises(SectionFileError, match="all of b_m, f_alpha_Hz .* and rho_kg_m3, or none"):
+        loads_case(partial)
+    full = text.replace(
+        "omega_h_ratio = 0.25\n",
+        "omega_h_ratio = 0.25\nb_m = 0.3\nf_alpha_Hz = 5.0\nrho_kg_m3 = 1.2\n",
+    )
+    s = loads_case(full).model.section
+    assert (s.b, s.rho) == (0.3, 1.2) and s.omega_alpha == pytest.approx(2 * math.pi * 5.0)
+    reduced = loads_case(text).model.section  # none: b = 1 m, ω_α = 1 rad/s, ρ = 1 kg/m³
+    assert (reduced.b, reduced.omega_alpha, reduced.rho) == (1.0, 1.0, 1.0)

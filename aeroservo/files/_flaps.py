@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.section import Flap, Flaps, typical_section
+from ..model.section import Flap, Flaps, least_flap_mass, typical_section
 from ..model.shapes import PolynomialShape, SampledShape, cubic_flap, hinged_flap
 from ._source import CHORD, NONNEG, POS, Table, wrap
 from .schema import COUPLINGS, SHAPE_TYPES
@@ -56,16 +56,46 @@ def _read_mass_distribution(t, shape, b):
             raise t.err("eps", f"must cover the flap [{shape.eps_hp:g}, 1]")
         if np.any(r < 0):
             raise t.err("density_kg_m2", "must be >= 0")
-        return lambda x: np.interp(x, e, r)
+        # the flap's mass b ∫ ρ2D dε over [eps_hp, 1], exact for the linear interpolant
+        x = np.unique(np.concatenate(([shape.eps_hp, 1.0], e[(e > shape.eps_hp) & (e < 1.0)])))
+        y = np.interp(x, e, r)
+        mass = b * float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(x)))
+        return (lambda z: np.interp(z, e, r)), ("density_kg_m2", mass)
     mass = t.number("mass_kg_m", required=True, check=POS, what="flap mass [kg/m]")
     rh = t.number("ratio_hinge", 1.0, check=NONNEG)
     rt = t.number("ratio_te", 1.0, check=NONNEG)
     t.finish()
     km = {"ratio_hinge": "ratio_hinge", "ratio_te": "ratio_te"}
-    return wrap(t, km, Flap.linear_density, mass, b, shape.eps_hp, rh, rt)
+    return wrap(t, km, Flap.linear_density, mass, b, shape.eps_hp, rh, rt), ("mass_kg_m", mass)
 
 
 def _read_flap(t, section, nondim):
+    """One ``[flap]`` table as a :class:`Flap`, refused if it is heavier than the section."""
+    flap, given = _read_flap_terms(t, section, nondim)
+    m = section.m
+    whole = f"the whole section ([section] m_kg_m = {m:.6g} kg/m, which includes the flap)"
+    fix = "give the section's total mass, flap included, or a lighter flap"
+    if given is not None:  # a mass distribution: the flap's mass itself
+        md, (key, mass) = given
+        if mass > m * (1.0 + 1e-12):
+            raise md.err(key, f"the flap weighs {mass:.6g} kg/m, more than {whole}; {fix}")
+        return flap
+    least = least_flap_mass(flap, section.b)
+    if least is not None and least[0] > m * (1.0 + 1e-9):
+        mass, term, umax = least
+        key = {"Ins": "Ins_kg_m", "Ims": "Ims_kg_m", "m_mod": "m_mod_kg_m"}[term]
+        if not t.has(key):  # Theodorsen's x_beta, r_beta2 set the terms
+            key = "r_beta2" if term == "m_mod" else "x_beta"
+        raise t.err(
+            key,
+            f"a flap with {term} = {getattr(flap, term):.6g} and this shape (max |u/b| = "
+            f"{umax:.4g} per unit β) weighs at least {mass:.6g} kg/m, more than {whole}; {fix}",
+        )
+    return flap
+
+
+def _read_flap_terms(t, section, nondim):
+    """The flap of a ``[flap]`` table and, with a mass distribution, ``(table, (key, mass))``."""
     st = t.sub("shape")
     if st is None:
         raise t.err(
@@ -97,9 +127,9 @@ def _read_flap(t, section, nondim):
             has_value=False,
         )
     if md is not None:
-        rho2d = _read_mass_distribution(md, shape, section.b)
+        rho2d, mass = _read_mass_distribution(md, shape, section.b)
         t.finish()
-        return wrap(
+        flap = wrap(
             t,
             {"omega_fl": "f_fl_Hz", "zeta_fl": "zeta_fl"},
             Flap.from_mass_distribution,
@@ -109,6 +139,7 @@ def _read_flap(t, section, nondim):
             rho2d,
             zeta,
         )
+        return flap, (md, mass)
     if theo:
         if nondim is None:
             raise t.err(theo[0], "x_beta, r_beta2 need a [section] in Theodorsen's parameters")
@@ -134,7 +165,7 @@ def _read_flap(t, section, nondim):
             omega_alpha=section.omega_alpha,
             rho=section.rho,
         )
-        return flap.replace(omega_fl=w_fl, zeta_fl=zeta)
+        return flap.replace(omega_fl=w_fl, zeta_fl=zeta), None
     kw = dict(
         shape=shape,
         omega_fl=w_fl,
@@ -144,12 +175,8 @@ def _read_flap(t, section, nondim):
         zeta_fl=zeta,
     )
     t.finish()
-    return wrap(
-        t,
-        {"m_mod": "m_mod_kg_m", "Ins": "Ins_kg_m", "Ims": "Ims_kg_m", "omega_fl": "f_fl_Hz"},
-        Flap,
-        **kw,
-    )
+    keymap = {"m_mod": "m_mod_kg_m", "Ins": "Ins_kg_m", "Ims": "Ims_kg_m", "omega_fl": "f_fl_Hz"}
+    return wrap(t, keymap, Flap, **kw), None
 
 
 def tables(src, data, name):

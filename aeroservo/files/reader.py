@@ -25,6 +25,27 @@ from .schema import CONTROLLERS, INDICIAL_ALIASES, NAMED_INDICIAL, TABLES, Case
 __all__ = ["load_case", "loads_case"]
 
 
+def _theodorsen_scales(t):
+    """Theodorsen's set takes its scales (half chord, pitch frequency, air density) all
+    three or none (the reduced problem: b = 1 m, ω_α = 1 rad/s, ρ = 1 kg/m³)."""
+    freq = "omega_alpha_rad_s" if t.has("omega_alpha_rad_s") else "f_alpha_Hz"
+    scales = {"b_m": "the half chord", freq: "the pitch frequency", "rho_kg_m3": "the air density"}
+    given = [k for k in scales if t.has(k)]
+    if given and len(given) < len(scales):
+        missing = [k for k in scales if k not in given]
+        raise t.src.error(
+            t.name,
+            missing[0],
+            f"missing: with Theodorsen's parameters, {' and '.join(given)} "
+            f"make{'s' if len(given) == 1 else ''} the case dimensional, which needs "
+            + " and ".join(f"{k} ({scales[k]})" for k in missing)
+            + " too; give all of b_m, f_alpha_Hz (or omega_alpha_rad_s) and rho_kg_m3, or "
+            "none of them for the reduced problem (b = 1 m, ω_α = 1 rad/s, ρ = 1 kg/m³: "
+            "speeds are U/(b ω_α))",
+            has_value=False,
+        )
+
+
 def _read_section(t):
     nondim = [k for k in ("a", "x_alpha", "r_alpha2", "mu", "omega_h_ratio") if t.has(k)]
     dim = [k for k in ("eps_ea", "eps_cg", "m_kg_m", "I_cg_kg_m") if t.has(k)]
@@ -43,6 +64,7 @@ def _read_section(t):
                 ("omega_h_ratio", "ω_h/ω_α"),
             )
         }
+        _theodorsen_scales(t)
         b = t.number("b_m", 1.0, check=POS, what="half chord")
         w_a = t.frequency("alpha", required=False)
         w_a = 1.0 if w_a is None else w_a

@@ -10,7 +10,7 @@ import numpy as np
 from .._io import atomic_write
 from ..model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from ..model.descriptor import Model
-from ..model.section import Flaps
+from ..model.section import Flaps, least_flap_mass
 from ..model.shapes import FunctionShape, PolynomialShape, SampledShape
 from ._source import TWO_PI, file_name
 from .schema import COUPLINGS, MATRIX_KEYS, NAMED_INDICIAL, Case
@@ -114,6 +114,22 @@ def _controller_items(c, nf):
     return items
 
 
+def _refuse_heavy_flaps(model):
+    """A flap heavier than the section (whose mass includes it) is not written: the reader
+    would refuse the file (:func:`aeroservo.model.section.least_flap_mass`)."""
+    m = model.section.m
+    for j, f in enumerate(model.flaps):
+        least = least_flap_mass(f, model.section.b)
+        if least is not None and least[0] > m * (1.0 + 1e-9):
+            mass, term, umax = least
+            which = "the flap" if model.nf == 1 else f"flap mode {j}"
+            raise ValueError(
+                f"cannot write {which}: with {term} = {getattr(f, term):.6g} and its shape "
+                f"(max |u/b| = {umax:.4g} per unit β) it weighs at least {mass:.6g} kg/m, more "
+                f"than the whole section, m = {m:.6g} kg/m, which includes the flap"
+            )
+
+
 def dumps_case(case_or_model, *, sample=None) -> str:
     """The section-file text of a :class:`Case` or a :class:`Model` (see :func:`dump_case`).
 
@@ -170,6 +186,7 @@ def dumps_case(case_or_model, *, sample=None) -> str:
         },
     )
     several = isinstance(model.flap, Flaps)
+    _refuse_heavy_flaps(model)
     for f in model.flaps:
         table(
             "flap",

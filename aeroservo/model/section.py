@@ -22,7 +22,7 @@ from .._checks import (
 )
 from .shapes import ModeShape, hinged_flap
 
-__all__ = ["Section", "Flap", "Flaps", "typical_section"]
+__all__ = ["Section", "Flap", "Flaps", "typical_section", "least_flap_mass"]
 
 
 @dataclass(frozen=True)
@@ -252,6 +252,48 @@ class Flap:
             return mean * (ratio_hinge + (ratio_te - ratio_hinge) * t)
 
         return rho2d
+
+
+def least_flap_mass(flap, b):
+    """The least flap mass per span a flap with these inertia terms and shape can have.
+
+    With ``M = b ∫ ρ2D dε`` the flap's mass per span and ``ū_max = max |ū|`` on the flap,
+    ``|Ins| <= ū_max M``, ``|Ims| <= ū_max M`` (``|ε| <= 1``) and ``m_mod <= b² ū_max² M``
+    (the definitions of docs/theory.md §2 with ``ρ2D >= 0``), so ``M`` is at least the largest
+    of ``|Ins|/ū_max``, ``|Ims|/ū_max`` and ``m_mod/(b² ū_max²)``.  The section's ``m``
+    includes the flap: a flap whose least mass exceeds it is inconsistent.
+
+    Parameters
+    ----------
+    flap : Flap
+    b : float
+        Half chord [m].
+
+    Returns
+    -------
+    (float, str, float) or None
+        The least mass [kg/m], the term that sets it (``'Ins'``, ``'Ims'`` or ``'m_mod'``)
+        and ``ū_max``; ``None`` for a shape that is zero on the whole flap.
+    """
+    if not isinstance(flap, Flap):
+        raise TypeError(f"flap must be a Flap, got {type(flap).__name__}")
+    check_scalar("b", b)
+    check_positive("b", b)
+    eps = np.linspace(flap.eps_hp, 1.0, 4097)
+    with np.errstate(all="ignore"):
+        u = np.abs(np.asarray(flap.shape.u(eps), dtype=float))
+    if not (u.size and np.all(np.isfinite(u))) or not np.max(u) > 0:
+        return None
+    umax = float(np.max(u))
+    with np.errstate(over="ignore"):  # a shape of 1e-200 per unit β: an infinite bound
+        bu = np.float64(b) * umax
+        bounds = (
+            (float(abs(flap.Ins) / np.float64(umax)), "Ins"),
+            (float(abs(flap.Ims) / np.float64(umax)), "Ims"),
+            (float(flap.m_mod / bu / bu) if bu > 0 else math.inf, "m_mod"),
+        )
+    mass, term = max(bounds)
+    return mass, term, umax
 
 
 def _matrix(name, value, n):
