@@ -1,79 +1,311 @@
-"""The interface :func:`aeroservo.analysis.stability.stability` relies on (docs/theory.md §5).
+"""What a model is: the contract every analysis uses (docs/contract.md, docs/theory.md §5).
 
-Any object with these members can be swept over the flow speed: the built-in
-:class:`~aeroservo.model.descriptor.Model`, the paper's N-point
-:class:`~aeroservo.paper.validation.DiscretizedModel`, a user controller closed around the
-plant (:class:`~aeroservo.model.plant.ControlledModel`) and the streamwise model
-(:class:`~aeroservo.model.streamwise.StreamwiseModel`).  ``pencil`` (a fast evaluation of
-``descriptor``), ``divergence_speed()`` and ``reversal_speed()`` are optional: the engine
-uses them when present (``getattr``).
+:class:`AeroelasticModel` lists the members the analyses call; :class:`ModelBase` gives the
+optional ones their defaults.  Every built-in model inherits :class:`ModelBase`, and so can
+a user's: define the required members (``label``, ``parameter``, ``parameter_unit``,
+``dof_names``, ``state_names``, ``state_groups``, ``input_names``, ``descriptor``,
+``state_scale``, ``replace``) and every analysis (stability, sweeps, the plant export, root
+locus, tuning, gust, marching) runs on it.  The analyses call the members directly; there
+is no ``hasattr`` dispatch and no access to private attributes.
+
+:class:`Loop` names one built-in feedback loop (:attr:`ModelBase.loops`), the unit of the
+root locus and the tuning of a multi-loop model.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-__all__ = ["ModelProtocol"]
+import numpy as np
+
+__all__ = [
+    "AeroelasticModel",
+    "ModelBase",
+    "Loop",
+    "DescriptorPencil",
+    "REQUIRED",
+    "OPTIONAL",
+]
+
+#: The members a model must define itself.
+REQUIRED = (
+    "label",
+    "parameter",
+    "parameter_unit",
+    "dof_names",
+    "state_names",
+    "state_groups",
+    "input_names",
+    "descriptor",
+    "state_scale",
+    "replace",
+)
+
+#: The members :class:`ModelBase` gives defaults for.
+OPTIONAL = (
+    "pencil",
+    "output_names",
+    "output_matrices",
+    "system",
+    "closed_loop",
+    "loops",
+    "open_loop",
+    "divergence_speed",
+    "reversal_speed",
+    "frequency_matrix",
+)
+
+
+@dataclass(frozen=True)
+class Loop:
+    """One built-in feedback loop of a model: a controller from a sensor to flap commands.
+
+    Parameters
+    ----------
+    name : str
+        The loop's name, unique within the model (e.g. ``'aoa'``, ``'dp'``).
+    sensor : str or tuple of str
+        The signal(s) the controller reads (output names, e.g. ``'alpha_ctrl'`` or
+        ``('y', 'y_dot')``).
+    flaps : tuple of int
+        Indices (into the model's flap commands) of the flaps the controller commands.
+    """
+
+    name: str
+    sensor: object
+    flaps: tuple = (0,)
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise TypeError(f"Loop name={self.name!r} must be a non-empty str")
+        sensor = self.sensor
+        if not isinstance(sensor, str):
+            sensor = tuple(sensor) if isinstance(sensor, (tuple, list)) else None
+        if not sensor or not all(isinstance(x, str) and x for x in np.atleast_1d(sensor)):
+            raise TypeError(f"Loop sensor={self.sensor!r} must be a signal name or a tuple of them")
+        object.__setattr__(self, "sensor", sensor)
+        flaps = tuple(self.flaps) if not isinstance(self.flaps, int) else (self.flaps,)
+        if not flaps or not all(isinstance(j, (int, np.integer)) and j >= 0 for j in flaps):
+            raise ValueError(
+                f"Loop flaps={self.flaps!r} must be a non-empty tuple of flap indices >= 0"
+            )
+        if len(set(flaps)) != len(flaps):
+            raise ValueError(f"Loop flaps={self.flaps!r} repeats a flap")
+        object.__setattr__(self, "flaps", tuple(int(j) for j in flaps))
+
+
+class DescriptorPencil:
+    """The default :attr:`ModelBase.pencil`: the model's :meth:`descriptor`, with no
+    closed-form derivative, no fast operator and ``E`` not known to be constant.
+
+    Parameters
+    ----------
+    model : AeroelasticModel
+        The model whose descriptor is evaluated.
+    """
+
+    derivative = None
+    operator = None
+    constant_E = False
+
+    def __init__(self, model):
+        self.model = model
+
+    def __call__(self, U):
+        """``(E, A, B)`` at the checked speeds ``U`` (shape ``(k,)``)."""
+        return self.model.descriptor(U)
+
+    def __repr__(self):
+        return f"DescriptorPencil({self.model.label!r})"
 
 
 @runtime_checkable
-class ModelProtocol(Protocol):
-    """A linear aeroelastic system ``E(U0) ẋ = A(U0) x + B(U0) u`` over flow speeds.
+class AeroelasticModel(Protocol):
+    """A linear aeroelastic system ``E(p) ẋ = A(p) x + B(p) u`` over a parameter ``p``
+    (docs/theory.md (T.51); docs/contract.md).
 
-    Members
-    -------
-    descriptor(U) -> (E, A, B)
-        Batched over speeds ``U`` (shape ``(k,)``): ``E, A`` ``(k, n, n)``, ``B`` ``(k, n, m)``.
-    state_scale(U) -> ndarray (k, n)
-        Weights that make the states comparable (mode tracking, labels).
-    state_groups : list of str
-        The physical group of each state (``'heave'``, ``'pitch'``, ``'flap'``, ...).
-    dof_names : tuple of str
-        The structural degrees of freedom (the first ``len(dof_names)`` states are their
-        velocities).
-    state_names : list of str
-    label : str
-
-    Optional: ``pencil`` (callable like ``descriptor``), ``divergence_speed()``,
-    ``reversal_speed()`` (floats or ``None``).
+    Required members (see :data:`REQUIRED`): ``label``, ``parameter`` and
+    ``parameter_unit`` (``'U'``, ``'m/s'`` for a flow speed), ``dof_names`` (the first
+    ``len(dof_names)`` states are their velocities, the next ones their displacements),
+    ``state_names``, ``state_groups``, ``input_names``, ``descriptor(U)``,
+    ``state_scale(U)``, ``replace(**changes)``.  Optional members with :class:`ModelBase`
+    defaults (:data:`OPTIONAL`): ``pencil``, ``output_names``, ``output_matrices(U)``,
+    ``system(U)``, ``closed_loop(U)``, ``loops``, ``open_loop(U, loop, close_others)``,
+    ``divergence_speed()``, ``reversal_speed()``, ``frequency_matrix(U, s)``.
     """
 
+    label: str
+    parameter: str
+    parameter_unit: str
+    dof_names: tuple
+    state_names: list
+    state_groups: list
+    input_names: tuple
+    pencil: object
+    output_names: tuple
+    loops: tuple
+
     def descriptor(self, U):
-        """``E ẋ = A x + B u`` at speeds ``U``, docs/theory.md (T.51).
-
-        Parameters
-        ----------
-        U : float or array_like, shape (k,)
-            Flow speeds U0 [m/s].
-
-        Returns
-        -------
-        E, A, B : numpy.ndarray
-            Shapes ``(k, n, n)``, ``(k, n, n)`` and ``(k, n, p)``.
-        """
+        """``(E, A, B)`` at speeds ``U`` (checked: finite, > 0, 1-D), shapes
+        ``(k, n, n)``, ``(k, n, n)``, ``(k, n, m)`` (T.51)."""
 
     def state_scale(self, U):
-        """Weights that make the states comparable for MAC tracking (T.55).
+        """Weights ``(k, n)`` that make the states comparable for MAC tracking (T.55)."""
+
+    def replace(self, **changes):
+        """A new model with changed parameters."""
+
+    def output_matrices(self, U):
+        """``(C, D)`` of the outputs :attr:`output_names`, shapes ``(k, p, n)``, ``(k, p, m)``."""
+
+    def system(self, U):
+        """The plant export at one speed: an explicit, named ``control.StateSpace``."""
+
+    def closed_loop(self, U):
+        """Every built-in controller closed: inputs ``input_names``, outputs
+        ``output_names``."""
+
+    def open_loop(self, U, loop, close_others=True):
+        """The loop transfer broken at ``loop``'s flap command, the other loops closed."""
+
+    def divergence_speed(self):
+        """The closed-form static divergence speed [parameter unit] or None."""
+
+    def reversal_speed(self):
+        """The closed-form control reversal speed or None."""
+
+    def frequency_matrix(self, U, s):
+        """The exact frequency-domain dynamic matrix ``D(s; U)``, shape ``(nq, nq)``."""
+
+
+def _one_speed(U, parameter="U", unit="m/s"):
+    """One value of the parameter as a 1-element float array (finite, > 0)."""
+    if isinstance(U, bool) or not isinstance(U, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{parameter}={U!r} must be one real number [{unit}]")
+    U = float(U)
+    if not np.isfinite(U) or U <= 0:
+        raise ValueError(f"{parameter}={U!r} must be finite and > 0 {unit}")
+    return np.array([U])
+
+
+def _sysname(label):
+    """A python-control system name from a label (no spaces or dots)."""
+    return "".join(c if c.isalnum() else "_" for c in str(label)) or "model"
+
+
+class ModelBase:
+    """The defaults of the optional members of :class:`AeroelasticModel`.
+
+    A model inherits this mixin and defines the required members; it may override any of
+    the defaults below.
+    """
+
+    #: The swept argument of :meth:`descriptor` and its unit.
+    parameter = "U"
+    parameter_unit = "m/s"
+
+    @property
+    def pencil(self):
+        """The engine's evaluator of :meth:`descriptor` (default :class:`DescriptorPencil`)."""
+        return DescriptorPencil(self)
+
+    @property
+    def output_names(self) -> tuple:
+        """Named sensor outputs; default the displacement states."""
+        nq = len(self.dof_names)
+        return tuple(self.state_names[nq : 2 * nq])
+
+    def output_matrices(self, U):
+        """``(C, D)`` of :attr:`output_names` at speeds ``U``: the displacement states,
+        ``D = 0``.
 
         Parameters
         ----------
-        U : float or array_like, shape (k,)
-            Flow speeds U0 [m/s].
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
 
         Returns
         -------
-        numpy.ndarray, shape (k, n)
-            The weights.
+        C : numpy.ndarray, shape (k, nq, n)
+        D : numpy.ndarray, shape (k, nq, m)
         """
+        k = np.atleast_1d(np.asarray(U, dtype=float)).size
+        n, nq, m = len(self.state_names), len(self.dof_names), len(self.input_names)
+        C = np.zeros((k, nq, n))
+        C[:, np.arange(nq), nq + np.arange(nq)] = 1.0
+        return C, np.zeros((k, nq, m))
+
+    def system(self, U):
+        """The model at one speed as an explicit, named ``control.StateSpace``:
+        ``ẋ = E⁻¹A x + E⁻¹B u``, ``y = C x + D u`` (:meth:`output_matrices`).
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+
+        Returns
+        -------
+        control.StateSpace
+            States :attr:`state_names`, inputs :attr:`input_names`, outputs
+            :attr:`output_names`.
+        """
+        import control as ct
+
+        u = _one_speed(U, self.parameter, self.parameter_unit)
+        E, A, B = (M[0] for M in self.descriptor(u))
+        if np.linalg.cond(E) > 1e12:
+            raise ValueError(
+                f"{self.label!r} at {self.parameter}={float(U)!r} {self.parameter_unit} has a "
+                "singular E: it has no explicit state-space form"
+            )
+        C, D = (M[0] for M in self.output_matrices(u))
+        return ct.ss(
+            np.linalg.solve(E, A),
+            np.linalg.solve(E, B),
+            C,
+            D,
+            states=list(self.state_names),
+            inputs=list(self.input_names),
+            outputs=list(self.output_names),
+            name=_sysname(self.label),
+        )
+
+    def closed_loop(self, U):
+        """Every built-in controller closed (default :meth:`system`: the descriptor has
+        them closed already)."""
+        return self.system(U)
 
     @property
-    def state_groups(self) -> list: ...
+    def loops(self) -> tuple:
+        """The built-in feedback loops, one :class:`Loop` per controller (default none)."""
+        return ()
 
-    @property
-    def dof_names(self) -> tuple: ...
+    def open_loop(self, U, loop, close_others=True):
+        """The loop transfer of ``loop`` (default: refused, the model has no loops).
 
-    @property
-    def state_names(self) -> list: ...
+        Raises
+        ------
+        ValueError
+            Always, unless a model with :attr:`loops` overrides it.
+        """
+        raise ValueError(
+            f"{self.label!r} has no built-in feedback loop (loops=()): there is no loop "
+            f"transfer to open at {loop!r}"
+        )
 
-    @property
-    def label(self) -> str: ...
+    def divergence_speed(self):
+        """The closed-form divergence speed, or None (default: none known)."""
+        return None
+
+    def reversal_speed(self):
+        """The closed-form control-reversal speed, or None (default: none known)."""
+        return None
+
+    def frequency_matrix(self, U, s):
+        """The exact frequency-domain dynamic matrix (default: not available)."""
+        raise NotImplementedError(
+            f"{self.label!r} ({type(self).__name__}) has no frequency_matrix: the "
+            "frequency-domain solution needs the exact dynamic matrix D(s; U)"
+        )

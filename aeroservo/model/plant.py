@@ -21,7 +21,7 @@ close it with ``ct.feedback``, see :func:`feedback_gain`).
 
 :class:`ControlledModel` closes *any* ``control.StateSpace`` from named plant outputs to
 the flap commands (speed-scheduled through a callable ``U -> StateSpace``) around the
-plant and satisfies :class:`aeroservo.model.interface.ModelProtocol`, so a user's
+plant and satisfies :class:`aeroservo.model.interface.AeroelasticModel`, so a user's
 controller (LQG, H∞, a filtered PD ...) is swept over ``U0`` like the built-in ones.
 
 How the plant is computed.  The matrices come from the descriptor form of the
