@@ -5,6 +5,8 @@ The package is in layers, each importing only from those below it:
 
 * :mod:`aeroservo.model` – shapes, section, structure, aerodynamics, integrals, controllers,
   the descriptor and its Laurent pencil, the python-control blocks and the plant;
+* :mod:`aeroservo.files` – section files read into models and written back (beside the
+  model layer: the model does no I/O);
 * :mod:`aeroservo.analysis` – stability over the flow speed and over a gain, sweeps, loci,
   tuning, gust loads, time marching;
 * :mod:`aeroservo.paper` – the reference section and Table 1, the studies, the published
@@ -30,8 +32,10 @@ _LAZY = {
     # model
     "Section": "model.section",
     "Flap": "model.section",
+    "Flaps": "model.section",
     "typical_section": "model.section",
     "ModeShape": "model.shapes",
+    "CombinedShape": "model.shapes",
     "FunctionShape": "model.shapes",
     "PolynomialShape": "model.shapes",
     "SampledShape": "model.shapes",
@@ -51,6 +55,14 @@ _LAZY = {
     "plant": "model.plant",
     "blocks": "model.blocks",
     "closed_loop": "model.blocks",
+    # files
+    "Case": "files.schema",
+    "load_case": "files.reader",
+    "loads_case": "files.reader",
+    "dump_case": "files.writer",
+    "dumps_case": "files.writer",
+    "examples": "files.examples",
+    "example_path": "files.examples",
     # analysis
     "stability": "analysis.stability",
     "stability_many": "analysis.stability",
