@@ -197,10 +197,12 @@ def _subpackage(name: str):
 
 
 def _modules_of(subpackage) -> list:
-    """The public modules of a subpackage (files not starting with ``_``), sorted."""
+    """The public modules of a subpackage (files and packages not starting with ``_``),
+    sorted."""
     folder = Path(subpackage.__file__).parent
     out = []
-    for path in sorted(folder.glob("*.py")):
+    paths = list(folder.glob("*.py")) + [p.parent for p in folder.glob("*/__init__.py")]
+    for path in sorted(paths, key=lambda p: p.stem):
         if path.name.startswith("_"):
             continue
         module = importlib.import_module(f"{subpackage.__name__}.{path.stem}")

@@ -116,14 +116,15 @@ def test_tolerance_type():
 
 def test_chunked_evaluation_gives_the_same_answer(monkeypatch):
     ref = stability(reference_model("dp_029"), (1.0, 300.0), 100)
-    monkeypatch.setattr(cont, "CHUNK", 7)
+    monkeypatch.setattr(cont.driver, "CHUNK", 7)  # the grid scan's chunks
+    monkeypatch.setattr(cont.eigen, "CHUNK", 7)  # the batched eigenpairs' chunks
     r = stability(reference_model("dp_029"), (1.0, 300.0), 100)
     assert r.crossings == ref.crossings
     np.testing.assert_array_equal(r.U, ref.U)
 
 
 def test_bounds_warn_instead_of_hanging(monkeypatch):
-    monkeypatch.setattr(cont, "MAX_ROUNDS", 0)
+    monkeypatch.setattr(cont.driver, "MAX_ROUNDS", 0)
     with pytest.warns(UnresolvedCrossingWarning):
         stability(reference_model("aoa_34"), (1.0, 300.0), 3)
 
