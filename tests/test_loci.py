@@ -159,10 +159,84 @@ def test_gain_locus_is_the_continuation_engine():
     assert d["critical_gain"] == pytest.approx(rl.critical_gain)
 
 
-def test_root_locus_of_several_loops_is_refused():
+@pytest.fixture(scope="module")
+def two_flaps():
     from aeroservo.model.sectionfile import example_path, load_case
 
-    model = load_case(example_path("two_flap_modes")).model  # two modes, two controllers
-    for call in (lambda: loci.root_locus(model, 60.0), lambda: loci.loop_transfer(model, 60.0)):
-        with pytest.raises(ValueError, match="one controller, one flap mode"):
+    return load_case(example_path("two_flap_modes")).model  # Δp on mode 0, AoA on mode 1
+
+
+def _scaled(model, i, k):
+    ctrls = list(model.controllers)
+    ctrls[i] = ctrls[i].scaled(k)
+    return model.replace(controller=tuple(ctrls))
+
+
+def test_several_loops_need_a_loop_named(two_flaps):
+    for call in (
+        lambda: loci.root_locus(two_flaps, 60.0),
+        lambda: loci.loop_transfer(two_flaps, 60.0),
+    ):
+        with pytest.raises(ValueError, match=r"2 loops \['dp', 'aoa'\]: pass loop="):
             call()
+    with pytest.raises(ValueError, match="loop='nope' is not a loop"):
+        loci.loop_transfer(two_flaps, 60.0, loop="nope")
+    with pytest.raises(ValueError, match="no controller"):
+        loci.gain_scaling_locus(two_flaps.replace(controller=None), 60.0)
+
+
+@pytest.mark.parametrize("loop", ["dp", "aoa", 0])
+def test_one_loop_of_two_closed_at_k_1_is_the_model(two_flaps, loop):
+    """1 + G = 0 of one loop with the other closed has the model's closed-loop poles: the
+    literal python-control blocks (control.interconnect, an independent assembly) and the
+    descriptor pencil."""
+    U = 60.0
+    G = loci.loop_transfer(two_flaps, U, loop=loop)
+    poles = loci.closed_loop_poles(G, [1.0])[0]
+    blk = np.linalg.eigvals(assembly.closed_loop(two_flaps, U).A)
+    assert _match(poles, blk) < 1e-9
+    assert _match(poles, eigenvalues(two_flaps, U)[0]) < 1e-9
+    # without the other loop: the model with only this controller
+    i = loci.loop_index(two_flaps, loop)
+    alone = two_flaps.replace(controller=two_flaps.controllers[i])
+    G0 = loci.loop_transfer(two_flaps, U, loop=loop, close_others=False)
+    assert _match(loci.closed_loop_poles(G0, [1.0])[0], eigenvalues(alone, U)[0]) < 1e-9
+
+
+def test_dp_loop_crossing_gain_against_blocks_and_margin(two_flaps):
+    """The Δp loop's critical gain with the AoA loop closed: at that gain the literal block
+    assembly (interconnect of the scaled model) has a pole on the imaginary axis at the
+    crossing frequency, and control.margin's gain margin of the same loop agrees."""
+    U = 60.0
+    rl = loci.root_locus(two_flaps, U, loop="dp")
+    kc = rl.critical_gain
+    c = next(c for c in rl.crossings if c.k == kc)
+    lam = np.linalg.eigvals(assembly.closed_loop(_scaled(two_flaps, 0, kc), U).A)
+    top = lam[np.argmax(lam.real)]
+    assert abs(top.real) < 1e-8 * abs(top)
+    assert abs(top.imag) == pytest.approx(abs(c.frequency), rel=1e-8)
+    gm, _, wpc, _ = ct.margin(rl.loop)
+    assert gm == pytest.approx(kc, rel=1e-7)
+    assert wpc == pytest.approx(abs(top.imag), rel=1e-7)
+    assert "dp loop" in rl.label
+
+
+def test_gain_scaling_locus_against_blocks(two_flaps):
+    """Every gain times k: at k = 1 the model's poles; at the critical k the block assembly
+    of the model with both controllers scaled has a pole on the imaginary axis."""
+    U = 60.0
+    rl = loci.gain_scaling_locus(two_flaps, U)
+    assert _match(rl.reference_poles, eigenvalues(two_flaps, U)[0]) < 1e-9
+    kc = rl.critical_gain
+    both = two_flaps.replace(controller=tuple(c.scaled(kc) for c in two_flaps.controllers))
+    lam = np.linalg.eigvals(assembly.closed_loop(both, U).A)
+    top = lam[np.argmax(lam.real)]
+    assert abs(top.real) < 1e-8 * abs(top)
+    k = 0.5
+    half = two_flaps.replace(controller=tuple(c.scaled(k) for c in two_flaps.controllers))
+    i = int(np.argmin(np.abs(rl.gains - k)))
+    p = rl.poles[i][np.isfinite(rl.poles[i])]
+    assert _match(p, eigenvalues(half.replace(), U)[0]) < 1e-9 or rl.gains[i] != k
+    ax = rl.plot()
+    assert "all gains" in ax.get_title()
+    matplotlib.pyplot.close("all")

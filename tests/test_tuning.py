@@ -89,3 +89,45 @@ def test_cli(capsys):
     assert main(["tune", "--controller", "dp_029", "--speed", "60", "--rule", "P"]) == 0
     out = capsys.readouterr().out
     assert "K_u = 2.0001" in out and "0.56" in out
+
+
+def test_dp_loop_of_two_flaps_with_aoa_closed():
+    """The Δp loop of the two-flap example with the angle-of-attack loop closed: K_u from the
+    gain continuation against control.margin of the same loop, and against the speed sweep
+    (descriptor pencil, another route) of the model with only the Δp gain times K_u, which
+    must lose stability exactly at the tuning speed."""
+    from aeroservo.model.sectionfile import example_path, load_case
+
+    model = load_case(example_path("two_flap_modes")).model
+    ug = tuning.ultimate_gain(model, U, loop="dp")
+    assert ug.kind == "flutter" and ug.reference == {"A_dp": 0.13}
+    assert ug.k_u == pytest.approx(ug.margin_k_u, rel=1e-8)
+    assert ug.omega_u == pytest.approx(ug.margin_omega_u, rel=1e-8)
+    assert ug.t_half == 0.004 and "dp loop" in ug.label
+    scaled = tuning._scaled(model, 0, ug.k_u)
+    assert scaled.controllers[1] == model.controllers[1]
+    sr = stability(scaled, (1, 300), 300)
+    c = min((c for c in sr.crossings if c.kind == "flutter"), key=lambda c: abs(c.U - U))
+    assert c.U == pytest.approx(U, rel=1e-6)
+    assert c.frequency == pytest.approx(ug.omega_u, rel=1e-5)
+    res = tuning.tune(model, U, rules=["P", "PID"], loop="dp")
+    assert res.rows[0].k_p == pytest.approx(0.5 * ug.k_u)
+    assert res.rows[0].stable_interval.lo < U < res.rows[0].stable_interval.hi
+
+
+def test_full_law_on_the_loop_equals_controlled_model():
+    """The PI law closed around the loop transfer (law_closed_loop_poles) has the poles of
+    the same law closed around the plant by ControlledModel (descriptor of the plant)."""
+    from aeroservo.analysis import loci
+    from aeroservo.model.plant import ControlledModel
+
+    m = reference_model("dp_029", t_half=0.01)
+    K = tuning.rule_controller(m, U, 0.5, 0.3)
+    lam = ControlledModel(m.replace(controller=None), K, eps_p=m.controller.eps_p).eigenvalues([U])[
+        0
+    ]
+    mine = tuning.law_closed_loop_poles(loci.loop_transfer(m, U), 0.5, 0.3)
+    lam = np.sort_complex(lam[np.isfinite(lam)])
+    mine = np.sort_complex(mine)
+    assert lam.size == mine.size
+    assert np.abs(lam - mine).max() < 1e-9 * np.abs(lam).max()

@@ -1,19 +1,28 @@
 """Root locus over a controller gain, and the pole locus over the flow speed.
 
-**Root locus.**  At a fixed ``U0`` the loop is broken at the controller's gain.  With the
-plant from ``β_set`` to the controller's sensor signals ``P(s)`` (``y, ẏ`` | ``α_ctrl`` |
-``Δp``; :func:`aeroservo.model.blocks.interconnect_plant`, the literal python-control blocks) and the
-controller's gain row ``K`` at ``U0`` (Table 1's gains, :meth:`Controller.gains`), the
-closed loop ``β_set = k K y`` has the characteristic equation ``1 - k K P(s) = 0``.
-python-control's root locus solves ``1 + k G(s) = 0`` (negative feedback ``u = -k y``), so
-the SISO loop is
+**Root locus of one loop.**  At a fixed ``U0`` the loop of one built-in controller is
+broken at its command ``β_set``.  With the plant ``P(s)`` from that ``β_set`` (entering
+the modes the controller drives with its flap weights) to the controller's sensor signals
+(``y, ẏ`` | ``α_ctrl`` | ``Δp``), taken from the descriptor of the model *with the other
+controllers closed* (sequential loop closure, docs/theory.md §10), and the controller's
+gain row ``K`` at ``U0`` (:meth:`Controller.gains`), the closed loop ``β_set = k K y``
+has the characteristic equation ``1 - k K P(s) = 0``.  python-control's root locus solves
+``1 + k G(s) = 0`` (negative feedback ``u = -k y``), so the SISO loop is
 
     G(s) = -K P(s)                                                     (loop transfer)
 
-and ``k`` is a multiplier of *every* gain of the controller (both ``A_y`` and ``B_y`` of
-the heave PD): ``k = 1`` is the reference closed loop, ``k = 0`` the undeflected flap.  The
-closed-loop poles at ``k`` are those of ``A - k B c (1 + k d)⁻¹`` with ``G = (A, B, c, d)``;
-they are checked against :func:`aeroservo.model.blocks.closed_loop` at ``k = 1``.
+and ``k`` is a multiplier of *every* gain of that controller (both ``A_y`` and ``B_y`` of
+the heave PD): ``k = 1`` is the reference closed loop, ``k = 0`` its flap undeflected by
+it (the other loops still closed).  The closed-loop poles at ``k`` are those of
+``A - k B c (1 + k d)⁻¹`` with ``G = (A, B, c, d)``; the tests check them against the
+literal python-control blocks (:func:`aeroservo.model.blocks.closed_loop`, an
+independent route that no production code uses).
+
+**Gain-scaling locus.**  Every controller's gains times one ``k`` (the MIMO loop
+``β_set = k K y`` of all controllers at once): the descriptor ``E(k) ẋ = A(k) x`` is
+affine in ``k`` (the controllers are static gains entering the rows linearly), so
+``E(k) = E₀ + k (E₁ - E₀)``, ``A(k) = A₀ + k (A₁ - A₀)`` from the descriptors without
+controllers (``k = 0``) and with them (``k = 1``), exactly; :func:`gain_scaling_locus`.
 
 *Feedthrough.*  With zero lag the pressure loop has ``d ≠ 0`` (``Δp`` contains ``β̈``,
 which responds instantly to ``β_set``): ``G`` is biproper.  python-control's
@@ -37,10 +46,11 @@ from dataclasses import dataclass, field
 
 import control as ct
 import numpy as np
+import scipy.linalg as sla
 
 from .._checks import check_positive, check_scalar, check_speed
 from .._io import ResultMixin
-from ..model import blocks
+from ..errors import SingularLoopError
 from .continuation import (
     DEFAULT_N,
     XTOL_REL,
@@ -52,11 +62,14 @@ from .continuation import (
 from .stability import stability
 
 __all__ = [
+    "Loop",
     "loop_transfer",
+    "gain_scaling_locus",
     "closed_loop_poles",
     "gain_crossings",
     "gain_continuation",
     "gain_problem",
+    "scaling_problem",
     "GainCrossing",
     "RootLocusResult",
     "root_locus",
@@ -65,37 +78,155 @@ __all__ = [
 ]
 
 
-def _check_model(model):
-    ctrl = getattr(model, "controller", None)
-    if ctrl is None:
-        raise ValueError(
-            f"{getattr(model, 'label', model)!r} has no controller: a root locus "
-            "over a controller gain needs one (e.g. reference_model('heave'))"
+def _sysname(text) -> str:
+    """A python-control system name (no ``'.'``)."""
+    return str(text).replace(".", "_")
+
+
+def _loops(model) -> tuple:
+    """``Loop(name, sensor, flaps)`` of each built-in controller, in order.
+
+    Until the contract lands (``Model.loops``, CONTRACT.md): computed here from the public
+    ``Model.controllers`` and ``Controller.weights``.  A name is the controller's label
+    (``'dp'``, ``'aoa'``, ``'heave'``), numbered (``'dp 2'``) where labels repeat.
+    """
+    ctrls = model.controllers
+    labels = [c.label for c in ctrls]
+    out = []
+    for i, c in enumerate(ctrls):
+        name = (
+            c.label if labels.count(c.label) == 1 else f"{c.label} {labels[: i + 1].count(c.label)}"
         )
-    nc = len(ctrl) if isinstance(ctrl, tuple) else 1
-    nf = getattr(model, "nf", 1)
-    if nc != 1 or nf != 1:
-        raise ValueError(
-            f"{getattr(model, 'label', model)!r} has {nc} controller(s) and {nf} flap "
-            "mode(s): a root locus is of one loop (one controller, one flap mode); "
-            "several loops are designed with aeroservo.model.plant (docs/theory.md §12)"
-        )
+        flaps = tuple(int(j) for j in np.flatnonzero(c.weights(model.nf)))
+        out.append(Loop(name, tuple(c.signals), flaps))
+    return tuple(out)
 
 
-def loop_transfer(model, U) -> ct.StateSpace:
-    """The SISO loop ``G(s) = -K P(s)`` at flow speed ``U`` [m/s] (module notes).
+@dataclass(frozen=True)
+class Loop:
+    """One built-in controller's loop: its ``name``, the ``sensor`` signals it reads and
+    the flap modes it drives (until the contract's ``Loop`` lands, CONTRACT.md)."""
 
-    Input ``beta_set`` [flap units], output ``-K y`` [flap units]; states
-    :attr:`Model.state_names` (``[q̇, q, z, β_ctrl]``).  ``1 + k G = 0`` at ``k = 1`` is the
-    model's closed loop.
+    name: str
+    sensor: tuple
+    flaps: tuple
+
+
+def loop_index(model, loop) -> int:
+    """The index of ``loop`` among the model's loops, a ``ValueError`` naming them if none.
 
     Parameters
     ----------
     model : Model
-        With a controller (the plant ``P`` of :func:`aeroservo.model.blocks.interconnect_plant`,
-        the gain row ``K`` of its controller, docs/theory.md (T.41)-(T.45), paper (P.17)-(P.20)).
+    loop : None, int, str or Loop
+        ``None`` for the only loop of a one-controller model, an index, a name or a
+        :class:`Loop`.
+
+    Returns
+    -------
+    int
+    """
+    loops = _loops(model)
+    label = getattr(model, "label", model)
+    if not loops:
+        raise ValueError(
+            f"{label!r} has no controller: a root locus over a controller gain needs one "
+            "(e.g. reference_model('heave'))"
+        )
+    names = [lp.name for lp in loops]
+    if loop is None:
+        if len(loops) == 1:
+            return 0
+        raise ValueError(
+            f"{label!r} has {len(loops)} loops {names}: pass loop= one of them (its index "
+            "or name), or use gain_scaling_locus for all gains scaled together"
+        )
+    if isinstance(loop, Loop):
+        loop = loop.name
+    if isinstance(loop, (int, np.integer)) and not isinstance(loop, bool):
+        if 0 <= loop < len(loops):
+            return int(loop)
+    elif isinstance(loop, str) and loop in names:
+        return names.index(loop)
+    raise ValueError(
+        f"loop={loop!r} is not a loop of {label!r}: choose an index < {len(loops)} or a name in {names}"
+    )
+
+
+def _state_columns(model) -> list:
+    """Basis columns of the states ``[q̇, q, z, β_ctrl (lag modes)]`` (public ``basis``)."""
+    Bs = model.basis
+    cols = list(range(Bs.qd.start, Bs.qd.stop)) + list(range(Bs.q.start, Bs.q.stop))
+    cols += list(range(Bs.z.start, Bs.z.stop))
+    return cols + [Bs.bc + j for j in model.lag_flaps]
+
+
+def _open_loop(model, U, index, close_others=True) -> ct.StateSpace:
+    """The loop transfer ``G = -K_i P_i`` of controller ``index`` at ``U`` (module notes).
+
+    Until the contract lands (``Model.open_loop``, CONTRACT.md): computed here from the
+    public ``descriptor`` and ``rows``.  ``P_i`` runs from the controller's command
+    ``β_set`` (entering mode ``j`` with its weight ``w_j``, as ``β_off,j`` does) to its
+    sensor signals, with the other controllers closed (``close_others``) or removed;
+    ``K_i`` is its gain row.
+    """
+    ctrls = model.controllers
+    ci = ctrls[index]
+    others = tuple(c for i, c in enumerate(ctrls) if i != index) if close_others else ()
+    mo = model.replace(controller=others or None)
+    E, A, B = (M[0] for M in mo.descriptor([U]))
+    if np.linalg.svd(E, compute_uv=False).min() <= 1e-13 * np.abs(E).max():
+        raise SingularLoopError(
+            f"{model.label} at U0={U} m/s: the loops other than {index} are singular here "
+            "(one eigenvalue at infinity); no loop transfer"
+        )
+    nf, nq, Bs = model.nf, model.nq, model.basis
+    w = ci.weights(nf)
+    Ax = np.linalg.solve(E, A)
+    Bu = np.linalg.solve(E, B[:, :nf] @ w)[:, None]
+    # K_i times the sensor signals: controller i's β_set (before its flap weights).
+    m0 = int(np.argmax(np.abs(w)))
+    r = model.replace(controller=ci).rows([U])["beta_set"][0, m0] / w[m0]
+    d = float(r[Bs.boffs][:nf] @ w)
+    if any(r[Bs.bc + j] for j in range(nf) if j not in model.lag_flaps):
+        # a sensor reading β_ctrl,j = β_cmd,j of a zero-lag mode (others' β_set + w_j β_set,i)
+        cmd = mo.rows([U])["beta_cmd"][0]
+        for j in (j for j in range(nf) if j not in model.lag_flaps):
+            r, d = r + r[Bs.bc + j] * cmd[j], d + r[Bs.bc + j] * w[j]
+    c = r[_state_columns(model)] + r[Bs.qdd] @ Ax[:nq]
+    d += float(r[Bs.qdd] @ Bu[:nq, 0])
+    return ct.ss(
+        Ax,
+        Bu,
+        -c[None, :],
+        [[-d]],
+        inputs=["beta_set"],
+        outputs=["loop"],
+        states=list(mo.state_names),
+        name=_sysname(f"G {model.label} {_loops(model)[index].name} U={U:g}"),
+    )
+
+
+def loop_transfer(model, U, loop=None, close_others=True) -> ct.StateSpace:
+    """The SISO loop ``G(s) = -K P(s)`` of one controller at flow speed ``U`` [m/s].
+
+    Input ``beta_set`` [flap units], output ``-K y`` [flap units]; states
+    :attr:`Model.state_names` (``[q̇, q, z, β_ctrl]``).  ``1 + k G = 0`` at ``k = 1`` is the
+    model's closed loop.  With several controllers the other loops are closed
+    (sequential loop closure, docs/theory.md §10) unless ``close_others=False``.
+
+    Parameters
+    ----------
+    model : Model
+        With a controller (the plant ``P`` from the descriptor of the model without that
+        controller, the gain row ``K`` of the controller, docs/theory.md (T.41)-(T.45),
+        paper (P.17)-(P.20)).
     U : float
         Flow speed ``U0`` [m/s], > 0.
+    loop : int, str or Loop, optional
+        Which controller (index or name, e.g. ``'dp'``); required with several.
+    close_others : bool
+        Close the other controllers' loops (default) or remove them.
 
     Returns
     -------
@@ -103,25 +234,9 @@ def loop_transfer(model, U) -> ct.StateSpace:
         The SISO loop ``G`` (input ``beta_set``, output ``loop``), both in units of the
         flap mode shape's scaling (β units).
     """
-    _check_model(model)
+    i = loop_index(model, loop)
     U = check_speed(U, "U0")
-    P = blocks.interconnect_plant(model, U)
-    K = blocks.blocks(model, U)["controller"]
-    rows = [P.output_labels.index(s) for s in K.input_labels]
-    i = P.input_labels.index("beta_set")
-    Kd = np.asarray(K.D, dtype=float)
-    c = -Kd @ P.C[rows, :]
-    d = -Kd @ P.D[rows, i : i + 1]
-    return ct.ss(
-        P.A,
-        P.B[:, i : i + 1],
-        c,
-        d,
-        inputs=["beta_set"],
-        outputs=["loop"],
-        states=list(P.state_labels),
-        name=blocks.sysname(f"G {model.label} U={U:g}"),
-    )
+    return _open_loop(model, U, i, close_others)
 
 
 def closed_loop_poles(loop, gains):
@@ -405,8 +520,36 @@ class RootLocusResult(ResultMixin):
         return plot_root_locus(self, ax=ax, **kwargs)
 
 
-def root_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
-    """Root locus of ``model``'s controller gain at flow speed ``U`` [m/s].
+def _gains(gains, k_max, first_crossing):
+    """The gain grid of a locus: ``gains`` checked, or 0 .. ``k_max`` (default 3, or
+    twice the first crossing beyond it, up to 100)."""
+    if k_max is not None:
+        k_max = check_positive("k_max", check_scalar("k_max", k_max))
+    if gains is None:
+        if k_max is None:
+            k_max = 3.0
+            beyond = first_crossing()
+            if beyond is not None and beyond > k_max / 2:
+                k_max = min(2.0 * beyond, 100.0)
+        gains = np.linspace(0.0, float(k_max), 3 * DEFAULT_N + 1)
+    gains = np.asarray(gains, dtype=float)
+    if gains.ndim != 1 or gains.size < 2 or np.any(~np.isfinite(gains)) or np.any(gains < 0):
+        raise ValueError(
+            f"gains must be a 1-D array of at least 2 finite values >= 0, got {gains!r}"
+        )
+    return gains
+
+
+def loop_label(model, i) -> str:
+    """The model's label, with the loop's name when it has several loops."""
+    loops = _loops(model)
+    return model.label if len(loops) == 1 else f"{model.label}, {loops[i].name} loop"
+
+
+def root_locus(
+    model, U, gains=None, k_max=None, *, loop=None, close_others=True
+) -> RootLocusResult:
+    """Root locus of one controller's gain of ``model`` at flow speed ``U`` [m/s].
 
     Parameters
     ----------
@@ -419,48 +562,46 @@ def root_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
         ``k = 1`` and every crossing added).
     k_max : float, optional
         Default: 3, or twice the first crossing beyond it (up to 100).
+    loop : int, str or Loop, optional
+        The controller whose gain is varied (required with several; the others stay
+        closed at their gains unless ``close_others=False``).
+    close_others : bool
+        Close the other loops (sequential loop closure) or remove them.
 
     Returns
     -------
     RootLocusResult
     """
-    loop = loop_transfer(model, U)
+    i = loop_index(model, loop)
     U = check_speed(U, "U0")
-    if k_max is not None:
-        k_max = check_positive("k_max", check_scalar("k_max", k_max))
-    if gains is None:
-        if k_max is None:
-            k_max = 3.0
-            first = gain_continuation(loop, 100.0, DEFAULT_N).stable_intervals
-            beyond = [iv.upper.k for iv in first if iv.upper is not None]
-            if beyond and beyond[0] > k_max / 2:
-                k_max = min(2.0 * beyond[0], 100.0)
-        gains = np.linspace(0.0, float(k_max), 3 * DEFAULT_N + 1)
-    gains = np.asarray(gains, dtype=float)
-    if gains.ndim != 1 or gains.size < 2 or np.any(~np.isfinite(gains)) or np.any(gains < 0):
-        raise ValueError(
-            f"gains must be a 1-D array of at least 2 finite values >= 0, got {gains!r}"
-        )
-    res = gain_continuation(loop, float(gains.max()), DEFAULT_N, model=model, U=U)
+    G = _open_loop(model, U, i, close_others)
+
+    def first():
+        ivs = gain_continuation(G, 100.0, DEFAULT_N).stable_intervals
+        beyond = [iv.upper.k for iv in ivs if iv.upper is not None]
+        return beyond[0] if beyond else None
+
+    gains = _gains(gains, k_max, first)
+    res = gain_continuation(G, float(gains.max()), DEFAULT_N, model=model, U=U)
     crossings = res.crossings
     gains = np.unique(np.r_[gains, 1.0, [c.k for c in crossings if np.isfinite(c.k)]])
-    d = float(np.asarray(loop.D)[0, 0])
+    d = float(np.asarray(G.D)[0, 0])
     k_s = -1.0 / d if d != 0 else None
     if k_s is not None and k_s > 0:
         gains = gains[np.abs(gains - k_s) > 1e-9 * k_s]
-    data = ct.root_locus_map(loop, gains)
-    poles = closed_loop_poles(loop, gains)
-    ref = closed_loop_poles(loop, [1.0])[0]
-    tf_ref = ct.root_locus_map(loop, [1.0]).loci[0]
+    data = ct.root_locus_map(G, gains)
+    poles = closed_loop_poles(G, gains)
+    ref = closed_loop_poles(G, [1.0])[0]
+    tf_ref = ct.root_locus_map(G, [1.0]).loci[0]
     tf_ref = tf_ref[np.isfinite(tf_ref)]
     if np.isfinite(ref).all():
         err = max(np.min(np.abs(tf_ref[:, None] - ref[None, :]), axis=1)) / np.abs(ref).max()
     else:  # k = 1 is the singular gain: no state-space poles to compare with
         err = math.nan
     return RootLocusResult(
-        model.label,
+        loop_label(model, i),
         float(U),
-        loop,
+        G,
         gains,
         data,
         poles,
@@ -468,6 +609,119 @@ def root_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
         crossings,
         k_s if (k_s is not None and k_s > 0) else None,
         float(err),
+        bool(np.all(ref.real < 0)),
+        res,
+    )
+
+
+def scaling_problem(model, U) -> Problem:
+    """The continuation :class:`~aeroservo.analysis.continuation.Problem` of every
+    controller's gains times ``k`` at speed ``U`` (module notes, gain-scaling locus).
+
+    ``E(k) = E₀ + k ΔE``, ``A(k) = A₀ + k ΔA`` with ``E₀, A₀`` the descriptor of the model
+    without controllers and ``E₀ + ΔE, A₀ + ΔA`` that of the model (exact: the rows are
+    linear in the gains).
+
+    Parameters
+    ----------
+    model : Model
+        With at least one controller.
+    U : float
+        Flow speed [m/s].
+    """
+    loop_index(model, 0)
+    U = check_speed(U, "U0")
+    E0, A0, _ = (M[0] for M in model.replace(controller=None).descriptor([U]))
+    E1, A1, _ = (M[0] for M in model.descriptor([U]))
+    dE, dA = E1 - E0, A1 - A0
+    n, nq = E0.shape[0], len(model.dof_names)
+
+    def matrices(k):
+        k = np.asarray(k, dtype=float)[:, None, None]
+        return E0 + k * dE, A0 + k * dA
+
+    def derivative(k):
+        m = np.asarray(k).size
+        return np.broadcast_to(dE, (m, n, n)), np.broadcast_to(dA, (m, n, n))
+
+    w = np.asarray(model.state_scale([U]))[0, nq:]
+
+    def weights(k):
+        return np.broadcast_to(w, (np.asarray(k).size, w.size))
+
+    return Problem(
+        matrices,
+        weights,
+        tuple(range(nq, n)),
+        tuple(model.state_groups)[nq:],
+        derivative=derivative,
+        parameter="k",
+        unit="",
+        label=model.label,
+        state_names=tuple(model.state_names),
+    )
+
+
+def _pencil_poles(problem, gains):
+    """Finite generalized eigenvalues of ``A(k) - λ E(k)`` per gain (``inf`` padded), the
+    ``inf`` sorted last."""
+    E, A = problem.matrices(np.asarray(gains, dtype=float))
+    out = []
+    for Ek, Ak in zip(E, A):
+        lam = sla.eigvals(Ak, Ek)
+        lam = np.where(np.isfinite(lam), lam, np.inf)
+        out.append(lam[np.argsort(~np.isfinite(lam), kind="stable")])
+    return np.array(out)
+
+
+def gain_scaling_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
+    """The MIMO gain-scaling locus: every controller's gains times one ``k`` at ``U``.
+
+    Parameters
+    ----------
+    model : Model
+        With one or more controllers (their gains at ``k = 1``).
+    U : float
+        Flow speed [m/s].
+    gains, k_max
+        As :func:`root_locus`.
+
+    Returns
+    -------
+    RootLocusResult
+        ``loop`` is ``None`` (the loop is MIMO), ``data`` a ``control.PoleZeroData`` of the
+        pencil's poles over ``gains`` (no zeros), ``tf_error`` NaN; ``singular_gain`` the
+        smallest ``k > 0`` with ``det E(k) = 0`` (a pole through infinity), if any.
+    """
+    problem = scaling_problem(model, U)
+    U = check_speed(U, "U0")
+
+    def first():
+        r = continuation(problem, np.linspace(0.0, 100.0, DEFAULT_N), stacklevel=4)
+        beyond = [iv.upper.k for iv in r.stable_intervals if iv.upper is not None]
+        return beyond[0] if beyond else None
+
+    gains = _gains(gains, k_max, first)
+    res = continuation(problem, np.linspace(0.0, float(gains.max()), DEFAULT_N), stacklevel=3)
+    crossings = res.crossings
+    gains = np.unique(np.r_[gains, 1.0, [c.k for c in crossings if np.isfinite(c.k)]])
+    sing = [c.k for c in crossings if c.kind == "singular"]
+    gains = gains[[all(abs(g - s) > 1e-9 * s for s in sing) for g in gains]]
+    poles = _pencil_poles(problem, gains)
+    ref = _pencil_poles(problem, [1.0])[0]
+    ref = ref[np.isfinite(ref)]
+    data = ct.PoleZeroData(poles[0][np.isfinite(poles[0])], np.array([]), gains, poles)
+    return RootLocusResult(
+        f"{model.label}, all gains",
+        float(U),
+        None,
+        gains,
+        data,
+        poles,
+        ref,
+        crossings,
+        min(sing) if sing else None,
+        math.nan,
         bool(np.all(ref.real < 0)),
         res,
     )

@@ -30,8 +30,9 @@ The paper's controllers are proportional (its running-mean and integral terms ar
 constant in the stability analysis and dropped, docs/theory.md §4): the tuned ``K_p`` is what
 compares with Table 1.  The ``T_i, T_d`` of the PI/PID rules are reported, and
 :func:`rule_controller` builds the full law (derivative filtered, ``T_d s/(1 + T_d s/N)``)
-as a ``control.StateSpace`` for :class:`aeroservo.model.plant.ControlledModel`, whose
-closed-loop stability at ``U0`` is reported beside each rule.
+as a ``control.StateSpace`` for :class:`aeroservo.model.plant.ControlledModel`; the
+closed-loop stability of that law at ``U0`` (closed around the loop transfer,
+:func:`law_closed_loop_poles`) is reported beside each rule.
 """
 
 from __future__ import annotations
@@ -46,7 +47,6 @@ import numpy as np
 from .._checks import check_int, check_positive, check_scalar, check_speed
 from ..errors import DegenerateModelWarning
 from ..model.diagnostics import warn_degeneracies
-from ..model.plant import ControlledModel
 from . import loci
 from .continuation import DEFAULT_N
 from .stability import eigenvalues, stability
@@ -60,6 +60,7 @@ __all__ = [
     "TuningResult",
     "tune",
     "rule_controller",
+    "law_closed_loop_poles",
 ]
 
 
@@ -113,7 +114,7 @@ class UltimateGain:
     U : float
         Flow speed [m/s].
     t_half : float
-        Actuator half time [s].
+        Actuator half time [s] of the loop's flap mode (the largest of its modes).
     k_u : float
         Ultimate gain as a multiplier of the model's gains.
     omega_u : float
@@ -163,8 +164,18 @@ class UltimateGain:
         )
 
 
-def ultimate_gain(model, U, k_max=100.0, n=2001) -> UltimateGain:
-    """Ziegler-Nichols ultimate gain ``K_u`` and period ``T_u`` of ``model``'s controller.
+def _scaled(model, i, k):
+    """``model`` with controller ``i``'s gains times ``k`` (the others unchanged)."""
+    ctrls = list(model.controllers)
+    ctrls[i] = ctrls[i].scaled(k)
+    return model.replace(controller=ctrls[0] if len(ctrls) == 1 else tuple(ctrls))
+
+
+def ultimate_gain(model, U, k_max=100.0, n=2001, *, loop=None) -> UltimateGain:
+    """Ziegler-Nichols ultimate gain ``K_u`` and period ``T_u`` of one of ``model``'s loops.
+
+    With several controllers the other loops stay closed at their gains (sequential loop
+    closure, docs/theory.md §10); :func:`aeroservo.analysis.loci.loop_transfer`.
 
     Parameters
     ----------
@@ -176,6 +187,8 @@ def ultimate_gain(model, U, k_max=100.0, n=2001) -> UltimateGain:
         Largest gain multiplier searched.
     n : int
         Gain grid of the search (crossings are then located to ~1e-13 relative).
+    loop : int, str or Loop, optional
+        The controller tuned (index or name, e.g. ``'dp'``); required with several.
 
     Raises
     ------
@@ -198,11 +211,12 @@ def ultimate_gain(model, U, k_max=100.0, n=2001) -> UltimateGain:
     check_scalar("k_max", k_max)
     check_positive("k_max", k_max)
     n = check_int("n", n, minimum=3)
-    if getattr(model, "controller", None) is None:
-        raise ValueError(f"{getattr(model, 'label', model)!r} has no controller: no ultimate gain")
+    if not model.controllers:
+        raise ValueError(f"{model.label!r} has no controller: no ultimate gain")
+    i = loci.loop_index(model, loop)
     warn_degeneracies(model, U, stacklevel=2)
-    loop = loci.loop_transfer(model, U)
-    res = loci.gain_continuation(loop, k_max, n, model=model, U=U)
+    G = loci.loop_transfer(model, U, loop=i)
+    res = loci.gain_continuation(G, k_max, n, model=model, U=U)
     if not res.stable_at_start:
         raise ValueError(
             f"{model.label} at U0={U} m/s is unstable without control (k=0): "
@@ -215,11 +229,11 @@ def ultimate_gain(model, U, k_max=100.0, n=2001) -> UltimateGain:
             f"{model.label} at U0={U} m/s stays stable up to k_max={k_max}; raise k_max"
         )
     with np.errstate(all="ignore"):
-        gm, _, wpc, _ = ct.margin(loop)
-    d = float(np.asarray(loop.D)[0, 0])
+        gm, _, wpc, _ = ct.margin(G)
+    d = float(np.asarray(G.D)[0, 0])
     k_s = -1.0 / d if d != 0 and -1.0 / d > 0 else None
     if first.kind != "singular":
-        lam = eigenvalues(model.replace(controller=model.controller.scaled(first.k)), U)[0]
+        lam = eigenvalues(_scaled(model, i, first.k), U)[0]
         lam = lam[np.isfinite(lam)]
         top = float(lam.real.max()) if lam.size else math.inf
         scale = abs(first.frequency) + 1.0
@@ -231,15 +245,17 @@ def ultimate_gain(model, U, k_max=100.0, n=2001) -> UltimateGain:
                 DegenerateModelWarning,
                 stacklevel=2,
             )
+    ctrl = model.controllers[i]
+    th = [model.t_halves[j] for j in np.flatnonzero(ctrl.weights(model.nf))]
     return UltimateGain(
-        model.label,
+        loci.loop_label(model, i),
         float(U),
-        float(model.t_half),
+        float(max(th)),
         first.k,
         first.frequency,
         first.kind,
         first.mode,
-        model.controller.gain_fields(),
+        ctrl.gain_fields(),
         float(gm),
         float(wpc),
         k_s,
@@ -322,7 +338,7 @@ class TuningResult:
         return plot_tuning(self, ax=ax)
 
 
-def rule_controller(model, U, k_p, T_i=None, T_d=None, N=10.0) -> ct.StateSpace:
+def rule_controller(model, U, k_p, T_i=None, T_d=None, N=10.0, *, loop=None) -> ct.StateSpace:
     """The PI/PID law ``k_p K (1 + 1/(T_i s) + T_d s/(1 + T_d s/N))`` at speed ``U``.
 
     ``K`` is the model controller's gain row at ``U`` (from its sensor signals to
@@ -347,6 +363,8 @@ def rule_controller(model, U, k_p, T_i=None, T_d=None, N=10.0) -> ct.StateSpace:
     N : float
         Derivative filter ratio (nondimensional, finite, > 0): filter pole at ``-N/T_d``
         [rad/s].
+    loop : int, str or Loop, optional
+        The controller (index or name) whose gain row is ``K``; required with several.
 
     Returns
     -------
@@ -356,23 +374,56 @@ def rule_controller(model, U, k_p, T_i=None, T_d=None, N=10.0) -> ct.StateSpace:
     """
     if not (math.isfinite(N) and N > 0):
         raise ValueError(f"N={N!r} must be finite and > 0 (derivative filter)")
-    ctrl = model.controller
+    ctrl = model.controllers[loci.loop_index(model, loop)]
     sig = list(ctrl.signals)
     g = ctrl.gains(model, np.array([float(U)]))
     K = k_p * np.array([[g[s][0] for s in sig]])
+    law = ct.ss(_law(T_i, T_d, N))
+    return ct.ss(law.A, law.B @ K, law.C, law.D @ K, inputs=sig, outputs=["beta_set"])
+
+
+def _law(T_i, T_d, N):
+    """``1 + 1/(T_i s) + T_d s/(1 + T_d s/N)`` as a transfer function."""
     s = ct.tf("s")
     law = ct.tf(1, 1)
     if T_i is not None:
         law = law + 1 / (T_i * s)
     if T_d is not None:
         law = law + T_d * s / (1 + T_d * s / N)
-    law = ct.ss(law)
-    sys = ct.ss(law.A, law.B @ K, law.C, law.D @ K, inputs=sig, outputs=["beta_set"])
-    return sys
+    return law
 
 
-def tune(model, U, rules=None, k_max=100.0, U_range=(1.0, 300.0), n=DEFAULT_N) -> TuningResult:
-    """Ziegler-Nichols tuning of ``model``'s controller at ``U`` [m/s] by every rule.
+def law_closed_loop_poles(G, k_p, T_i=None, T_d=None, N=10.0):
+    """Poles of the loop ``G`` closed by ``k_p (1 + 1/(T_i s) + T_d s/(1 + T_d s/N))``.
+
+    ``β_set = k_p law(s) K y`` around ``G = -K P`` is ``1 + k_p law(s) G(s) = 0`` (the law
+    is scalar, so it commutes with ``K``): the poles of ``feedback(k_p law G, 1)``.
+
+    Parameters
+    ----------
+    G : control.StateSpace
+        The SISO loop (:func:`aeroservo.analysis.loci.loop_transfer`).
+    k_p, T_i, T_d, N
+        As :func:`rule_controller`.
+
+    Returns
+    -------
+    ndarray of complex
+        The closed-loop poles [rad/s].
+    """
+    L = ct.series(ct.ss(_law(T_i, T_d, N)), G) * float(k_p)
+    return np.linalg.eigvals(ct.feedback(L, 1).A)
+
+
+def tune(
+    model, U, rules=None, k_max=100.0, U_range=(1.0, 300.0), n=DEFAULT_N, *, loop=None
+) -> TuningResult:
+    """Ziegler-Nichols tuning of one of ``model``'s controllers at ``U`` [m/s] by every rule.
+
+    With several controllers the others stay closed at their gains (sequential loop
+    closure): the ultimate gain is that of the chosen loop (:func:`ultimate_gain`), the
+    tuned models scale that controller only, and the full PI/PID law is closed around the
+    loop transfer (:func:`law_closed_loop_poles`).
 
     Parameters
     ----------
@@ -385,6 +436,8 @@ def tune(model, U, rules=None, k_max=100.0, U_range=(1.0, 300.0), n=DEFAULT_N) -
     k_max : float
         Search range of the ultimate gain.
     U_range, n : speed sweep for each tuned proportional gain's stable interval.
+    loop : int, str or Loop, optional
+        The controller tuned (index or name, e.g. ``'dp'``); required with several.
     """
     if rules is not None and (isinstance(rules, str) or not hasattr(rules, "__iter__")):
         raise TypeError(f"rules must be a sequence of rule names or None, got {rules!r}")
@@ -392,27 +445,20 @@ def tune(model, U, rules=None, k_max=100.0, U_range=(1.0, 300.0), n=DEFAULT_N) -
     bad = [r for r in rules if r not in ZN_RULES]
     if bad:
         raise ValueError(f"unknown rule(s) {bad}; choose from {', '.join(ZN_RULES)}")
-    ug = ultimate_gain(model, U, k_max)
+    ug = ultimate_gain(model, U, k_max, loop=loop)
+    i = loci.loop_index(model, loop)
+    G = loci.loop_transfer(model, U, loop=i)
     res = TuningResult(ug)
-    plant_model = model.replace(controller=None)
-    eps = {}
-    if "dp" in model.controller.signals:
-        eps["eps_p"] = model.controller.eps_p
-    if "alpha_ctrl" in model.controller.signals:
-        eps["eps_ctrl"] = model.controller.eps_ctrl
     for name in rules:
         r = ZN_RULES[name]
         kp = r.kp * ug.k_u
         T_i = None if r.ti is None or not math.isfinite(ug.T_u) else r.ti * ug.T_u
         T_d = None if r.td is None or not math.isfinite(ug.T_u) else r.td * ug.T_u
-        m = model.replace(controller=model.controller.scaled(kp))
-        sr = stability(m, U_range, n)
+        sr = stability(_scaled(model, i, kp), U_range, n)
         iv = next((i for i in sr.stable_intervals if i.lo <= U <= i.hi), None)
         full = None
         if T_i is not None or T_d is not None:
-            K = rule_controller(model, U, kp, T_i, T_d)
-            lam = ControlledModel(plant_model, K, **eps).eigenvalues([U])[0]
-            full = bool(np.all(lam.real < 0))
+            full = bool(np.all(law_closed_loop_poles(G, kp, T_i, T_d).real < 0))
         res.rows.append(
             TunedRow(r, kp, {k: kp * v for k, v in ug.reference.items()}, T_i, T_d, iv, full)
         )
