@@ -191,7 +191,7 @@ def test_commands_on_a_file_with_two_flap_modes(tmp_path, capsys):
     hi = max(iv["hi_m_s"] for iv in data["points"][1]["stable_intervals"])
     assert hi == pytest.approx(ref, rel=1e-8)
     assert main(["locus", two, "--speed", "60"]) == 2  # a root locus is of one loop
-    assert "one controller, one flap mode" in capsys.readouterr().err
+    assert "2 loops ['dp', 'aoa']" in capsys.readouterr().err
 
 
 def test_study_refuses_a_directory_with_results(tmp_path, capsys):
