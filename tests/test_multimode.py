@@ -227,3 +227,48 @@ def test_flutter_mode_of_two_modes_tends_to_the_one_mode_shape():
     assert m2.amplitude[3] < 1e-4 * m2.amplitude.max()
     z1, z2 = m1.displacement([0.0, 1.0]), m2.displacement([0.0, 1.0])
     assert np.abs(z2 - z1).max() < 1e-3 * np.abs(z1).max()
+
+
+def _two_flap_file():
+    from aeroservo.model.sectionfile import example_path, load_case
+
+    return load_case(example_path("two_flap_modes")).model
+
+
+def _closed_loop_cases():
+    from aeroservo.model.controllers import AngleOfAttack, PressureDifference
+
+    m = _two_flap_file()
+    three = (
+        HeavePD(-2.0, -0.4, flap=0),
+        PressureDifference(0.1, -0.5, flap=1),
+        AngleOfAttack(0.1, -1.5, flap=(0.5, 1.0)),
+    )
+    two_dp = (PressureDifference(0.13, -0.8, flap=0), PressureDifference(0.05, -0.3, flap=1))
+    return [
+        ("file, lags", m),
+        ("file, zero lag (algebraic Δp loop)", m.replace(t_half=0.0)),
+        ("heave + Δp + weighted AoA, mixed lags", m.replace(controller=three, t_half=(0.0, 0.003))),
+        ("two Δp points, zero lag", m.replace(controller=two_dp, t_half=0.0)),
+    ]
+
+
+@pytest.mark.parametrize("case", range(4))
+def test_block_closed_loop_with_several_controllers_is_the_descriptor(case):
+    """The literal python-control blocks joined by control.interconnect (and the zero-lag
+    pressure loops closed by control.feedback) against the descriptor pencil, an
+    independent formulation of the same equations: eigenvalues to 1e-9."""
+    from scipy.optimize import linear_sum_assignment
+
+    from aeroservo.analysis.stability import eigenvalues
+    from aeroservo.model.blocks import closed_loop
+
+    name, m = _closed_loop_cases()[case]
+    for U in (40.0, 120.0):
+        cl = closed_loop(m, U)
+        a, b = np.linalg.eigvals(cl.A), eigenvalues(m, U)[0]
+        b = b[np.isfinite(b)]
+        assert a.size == b.size, name
+        r, c = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
+        assert np.max(np.abs(a[r] - b[c]) / np.maximum(np.abs(b[c]), 1.0)) < 1e-9, name
+        assert cl.input_labels == ["beta_off[0]", "beta_off[1]", "w_g"]

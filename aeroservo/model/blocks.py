@@ -155,7 +155,7 @@ def blocks(model, U, sensors=None) -> dict:
     Ms, Cs, Ks, kc = model.structure
     Mi = np.linalg.inv(Ms - model.loads.N_acc)
     flap_in = model.flap is not None
-    kc = model._kc[:, : model.nf]
+    kc = np.asarray(kc, dtype=float).reshape(model.nq, -1)[:, : model.nf]
     bctrl = vector_names("beta_ctrl", model.nf) if flap_in else []
     D = np.hstack([-Mi @ Ks, -Mi @ Cs, Mi] + ([Mi @ kc] if flap_in else []))
     out["structure"] = ct.ss(
@@ -309,6 +309,18 @@ def _sensor_blocks(model, U, plan, sensors):
     return out
 
 
+def _sensor_columns(model) -> dict:
+    """Basis column of each displacement and velocity sensor (``y``, ``y_dot``, ...).
+
+    Until the contract lands (the public ``Model.sensor_columns``, CONTRACT.md): computed
+    here from the public ``basis`` and ``dof_names``.
+    """
+    B = model.basis
+    out = {d: B.q.start + i for i, d in enumerate(model.dof_names)}
+    out.update({f"{d}_dot": B.qd.start + i for i, d in enumerate(model.dof_names)})
+    return out
+
+
 def _check(model, sensors):
     """Everything the block assembly cannot build, as a ``TypeError`` or ``ValueError``
     before any work; returns :func:`_sensor_plan`."""
@@ -317,7 +329,7 @@ def _check(model, sensors):
             f"the block assembly takes a Model, got {type(model).__name__}; a ControlledModel "
             "has its own closed_loop"
         )
-    known = {"alpha_ctrl", "dp", *model._sensor_columns}
+    known = {"alpha_ctrl", "dp", *_sensor_columns(model)}
     for c in model.controllers:
         bad = [s for s in c.signals if s not in known]
         if bad:

@@ -33,15 +33,20 @@ def main():
     fig = Figure(figsize=(13.0, 5.2), layout="constrained")
     a, b = fig.subplots(1, 2, width_ratios=(1.15, 1.0))
     rl.plot(ax=a, upper_only=True, xlim=(-12.0, 2.0), ylim=(-0.6, 12.0), gain_ticks=(5.0, 10.0))
-    a.set_title("Δp loop, angle-of-attack loop closed: root locus over the Δp gain $k$\n"
-                f"(two-flap example, $U_0$ = {U:g} m/s; $k$ = 1: $A_{{ΔP}}$ = 0.13)",
-                fontsize="medium")
+    a.set_title(
+        "Δp loop, angle-of-attack loop closed: root locus over the Δp gain $k$\n"
+        f"(two-flap example, $U_0$ = {U:g} m/s; $k$ = 1: $A_{{ΔP}}$ = 0.13)",
+        fontsize="medium",
+    )
     a.get_legend().set_loc("upper left")  # the upper left is free of branches
     res.plot(ax=b)
     b.get_legend().set_bbox_to_anchor((1.0, 0.93), transform=b.transAxes)  # under K_u
     u = res.ultimate
-    b.set_title(f"Ziegler-Nichols rules: $K_u$ = {u.k_u:.4g}, $T_u$ = {u.T_u:.4g} s "
-                f"({u.omega_u / 6.283185307179586:.4g} Hz, {u.mode})", fontsize="medium")
+    b.set_title(
+        f"Ziegler-Nichols rules: $K_u$ = {u.k_u:.4g}, $T_u$ = {u.T_u:.4g} s "
+        f"({u.omega_u / 6.283185307179586:.4g} Hz, {u.mode})",
+        fontsize="medium",
+    )
     path = os.path.join(HERE, "two_flap_dp_loop.png")
     fig.savefig(path, dpi=150)
     print("wrote", path)
