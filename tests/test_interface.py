@@ -34,7 +34,6 @@ def two_flaps(t_half=(0.01, 0.0)):
     return Model(sec, fl, t_half=t_half)
 
 
-@pytest.mark.skip(reason="the built-in models inherit ModelBase in the next commit")
 def test_every_model_kind_satisfies_the_protocol():
     m = reference_model("flap")
     K = ct.ss([], [], [], [[-500.0, -25.0]], inputs=["y", "y_dot"], outputs=["beta_set"])
@@ -210,3 +209,109 @@ def test_per_flap_lags_and_weighted_controller_match_the_block_assembly():
         r, c = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
         assert np.max(np.abs(a[r] - b[c]) / np.maximum(np.abs(b[c]), 1.0)) < 1e-9
         assert cl.input_labels == ["beta_off[0]", "beta_off[1]", "w_g"]
+
+
+def _two_flap_case():
+    import importlib.resources
+
+    from aeroservo.model.sectionfile import load_case
+
+    return load_case(str(importlib.resources.files("aeroservo") / "data" / "two_flap_modes.toml"))
+
+
+def _multi():
+    """The two-flap example: a Δp loop on mode 0 and an angle-of-attack loop on mode 1."""
+    return _two_flap_case().model
+
+
+def _same_spectrum(a, b, tol=1e-9):
+    r, c = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
+    return np.max(np.abs(a[r] - b[c]) / np.maximum(np.abs(b[c]), 1.0)) < tol
+
+
+@pytest.mark.parametrize(
+    "name", ["rigid", "flap", "heave", "aoa_34", "dp_08", "dp_029", "multi", "weighted"]
+)
+def test_own_closed_loop_equals_the_block_assembly(name):
+    """Model.closed_loop (descriptor rows) against control.interconnect of the blocks."""
+    from aeroservo.model.blocks import closed_loop
+    from aeroservo.model.controllers import HeavePD
+
+    if name == "multi":
+        m = _multi()
+    elif name == "weighted":
+        m = two_flaps((0.01, 0.0)).replace(controller=HeavePD(-2.0, -0.4, flap=(1.0, -0.5)))
+    else:
+        m = reference_model(name)
+    # E⁻¹B of the two-flap example: cond(E) = 4e9 unequilibrated (a lagged Δp loop puts
+    # λ·∂Δp/∂q̈ ~ 1e7 below the mass matrix), so a zero entry comes out at 3e-10 of the
+    # column; elsewhere the two routes agree to 1e-12
+    tol = 1e-9 if name == "multi" else 1e-11
+    for U in (35.0, 80.0):
+        a, b = m.closed_loop(U), closed_loop(m, U)
+        assert a.output_labels == b.output_labels == list(m.output_names)
+        assert a.input_labels == b.input_labels
+        assert a.state_labels == b.state_labels == list(m.state_names)
+        for x, y in ((a.A, b.A), (a.B, b.B), (a.C, b.C), (a.D, b.D)):
+            assert _rel(x, y) < tol
+
+
+def test_loops_of_the_two_flap_example_close_to_the_model():
+    """Each loop's transfer closed at k = 1 (1 + G = 0) has the model's eigenvalues; with
+    the other loop removed, those of the one-controller model."""
+    m = _multi()
+    assert [(lp.name, lp.sensor, lp.flaps) for lp in m.loops] == [
+        ("dp", "dp", (0,)),
+        ("aoa", "alpha_ctrl", (1,)),
+    ]
+    for U in (30.0, 70.0):
+        lam = np.linalg.eigvals(np.linalg.solve(*m.descriptor(U)[:2]))[0]
+        for i, lp in enumerate(m.loops):
+            for G in (m.open_loop(U, lp), m.open_loop(U, lp.name), m.open_loop(U, i)):
+                assert G.input_labels == ["beta_set"] and G.output_labels == ["loop"]
+                Acl = G.A - G.B @ G.C / (1.0 + G.D[0, 0])
+                assert _same_spectrum(np.linalg.eigvals(Acl), lam)
+            G = m.open_loop(U, lp, close_others=False)
+            alone = m.replace(controller=m.controllers[i])
+            lam1 = np.linalg.eigvals(np.linalg.solve(*alone.descriptor(U)[:2]))[0]
+            assert _same_spectrum(np.linalg.eigvals(G.A - G.B @ G.C / (1 + G.D[0, 0])), lam1)
+    with pytest.raises(ValueError, match="not one of the loops"):
+        m.open_loop(50.0, "heave")
+    with pytest.raises(ValueError, match="no built-in feedback loop"):
+        reference_model("flap").open_loop(50.0, 0)
+
+
+@pytest.mark.parametrize("name", ["heave", "aoa_34", "dp_08"])
+def test_one_loop_equals_the_block_loop_transfer(name):
+    """Model.open_loop of a one-controller model against loci.loop_transfer (the blocks)."""
+    from aeroservo.analysis.loci import loop_transfer
+
+    m = reference_model(name)
+    G1, G2 = loop_transfer(m, 50.0), m.open_loop(50.0, 0)
+    for a, b in ((G1.A, G2.A), (G1.B, G2.B), (G1.C, G2.C)):
+        assert _rel(b, a) < 1e-12
+    assert abs(G1.D[0, 0] - G2.D[0, 0]) <= 1e-12 * max(abs(G1.D[0, 0]), 1e-300)
+
+
+def test_controlled_model_loop_and_replace():
+    """A user PD as a ControlledModel: its one loop closed at k = 1 is its descriptor."""
+    m = reference_model("flap", t_half=0.005)
+    K = ct.ss([], [], [], [[-500.0, -25.0]], inputs=["y", "y_dot"], outputs=["beta_set"])
+    cm = ControlledModel(m, K)
+    (lp,) = cm.loops
+    assert lp.sensor == ("y", "y_dot") and lp.flaps == (0,)
+    G = cm.open_loop(60.0, lp)
+    lam = np.linalg.eigvals(np.linalg.solve(*cm.descriptor(60.0)[:2]))[0]
+    assert _same_spectrum(np.linalg.eigvals(G.A - G.B @ G.C / (1 + G.D[0, 0])), lam)
+    c2 = cm.replace(name="renamed")
+    assert c2.label == "renamed" and c2.signals == cm.signals
+    with pytest.raises(TypeError, match="unknown fields"):
+        cm.replace(gain=2.0)
+
+
+def test_streamwise_system_is_its_linearization():
+    sm = StreamwiseModel(reference_section()[0], omega_x=10.0)
+    a, b = sm.system(60.0), sm.linearize(60.0)
+    assert a.output_labels == list(sm.output_names) and a.input_labels == list(sm.input_names)
+    for x, y in ((a.A, b.A), (a.B, b.B), (a.C, b.C), (a.D, b.D)):
+        np.testing.assert_array_equal(x, y)

@@ -101,7 +101,7 @@ def test_symmetric_profile_with_drag_decouples_with_drag_damping():
 def test_equilibrium_closed_form_find_eqpt_and_divergence():
     m = StreamwiseModel(SEC, omega_x=SEC.omega_y, profile=camber(0.01))
     for U in (40.0, 120.0):
-        sys = m.system(U)
+        sys = m.nonlinear_system(U)
         e = m.equilibrium(U)
         e2 = m.equilibrium(U, method="find_eqpt")
         np.testing.assert_allclose(e2.states, e.states, rtol=1e-8, atol=1e-12)
@@ -117,7 +117,7 @@ def test_complex_step_jacobian_matches_control_linearize():
     m = StreamwiseModel(SEC, omega_x=SEC.omega_y, zeta_x=0.01, profile=camber(0.01))
     U = 110.0
     e = m.equilibrium(U)
-    fd = ct.linearize(m.system(U), e.states, np.zeros(2), params={"U0": U}, eps=1e-6)
+    fd = ct.linearize(m.nonlinear_system(U), e.states, np.zeros(2), params={"U0": U}, eps=1e-6)
     cs = m.linearize(U)
     for a, b in ((fd.A, cs.A), (fd.B, cs.B), (fd.C, cs.C), (fd.D, cs.D)):
         assert np.max(np.abs(a - b)) <= 2e-6 * np.max(np.abs(b))
@@ -209,7 +209,7 @@ def test_validation_errors():
 
 
 def test_nlsys_signals_and_plots(flat):
-    sys = flat.system(80.0)
+    sys = flat.nonlinear_system(80.0)
     assert isinstance(sys, ct.NonlinearIOSystem)
     assert sys.state_labels == flat.state_names
     assert sys.output_labels[:3] == ["x", "y", "alpha"]

@@ -4,7 +4,7 @@ The section flies at ``U0`` through a *uniform vertical gust* ``w_g(t)`` (the mo
 input, docs/theory.md §3: it adds to the 3/4-chord downwash and, for the angle-of-attack vane,
 to ``α_ctrl``; chord-wise variation of the gust is neglected, fair for a 1 m chord in
 turbulence of length scale tens of metres).  The closed loop from ``w_g`` to the loads
-``L, M, GF`` is :func:`aeroservo.model.blocks.closed_loop`.
+``L, M, GF`` is the model's own ``closed_loop(U)`` (docs/contract.md).
 
 * **Sharp-edged gust**: ``w_g = w₀ H(t)`` through ``control.step_response`` (a uniform
   step: the response is Wagner-type through the wake states, there is no gust-penetration
@@ -67,7 +67,7 @@ import numpy as np
 
 from .._checks import check_int, check_positive, check_scalar, check_speed
 from ..errors import UnstableError
-from ..model import blocks
+from ..model.interface import sysname
 from .stability import stability
 
 __all__ = [
@@ -289,11 +289,8 @@ class TurbulenceSpectrum:
 
 
 def _closed_loop(model, U):
-    """The closed loop of a built-in model (blocks) or of a user controller
-    (:meth:`~aeroservo.model.plant.ControlledModel.closed_loop`)."""
-    if hasattr(model, "closed_loop"):
-        return model.closed_loop(U)
-    return blocks.closed_loop(model, U)
+    """The model's own closed loop (:meth:`~aeroservo.model.interface.ModelBase.closed_loop`)."""
+    return model.closed_loop(U)
 
 
 def gust_system(model, U, spectrum=None, outputs=LOADS) -> ct.StateSpace:
@@ -332,7 +329,7 @@ def gust_system(model, U, spectrum=None, outputs=LOADS) -> ct.StateSpace:
         inputs=["w_g"],
         outputs=list(outputs),
         states=list(cl.state_labels),
-        name=blocks.sysname(model.label),
+        name=sysname(model.label),
     )
     if spectrum is None:
         return g
@@ -689,7 +686,7 @@ def load_alleviation(
     std = {}
     for name in names:
         m = models[name]
-        outs = [o for o in outputs if o in blocks.closed_loop(m, U).output_labels]
+        outs = [o for o in outputs if o in m.output_names]
         try:
             std[name] = load_std(m, U, spectrum, outs, method)
         except UnstableError:
@@ -953,4 +950,4 @@ def eog_response(
     _check_stable(sys, model, U)
     r = ct.forced_response(sys, t, w[None, :])
     y = np.asarray(r.outputs).reshape(len(outputs), -1)
-    return EOGResult(getattr(model, "label", ""), float(U), t, w, dict(zip(outputs, y)))
+    return EOGResult(model.label, float(U), t, w, dict(zip(outputs, y)))

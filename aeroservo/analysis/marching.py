@@ -1,10 +1,10 @@
 """Time marching of the closed loop: growth rate and frequency against the eigenvalues.
 
-The closed-loop ``StateSpace`` of :func:`aeroservo.model.blocks.closed_loop` (python-control
-blocks joined by ``interconnect``) is integrated with python-control's time responses from
-a small initial disturbance, a few percent below and above a stability limit computed by
-:func:`aeroservo.analysis.stability.stability` (from the descriptor pencil of
-:class:`aeroservo.model.descriptor.Model`, a different code path).  The late part of the response is
+The model's own closed loop (``model.closed_loop(U)``, docs/contract.md: an explicit
+``StateSpace``) is integrated with python-control's time responses from a small initial
+disturbance, a few percent below and above a stability limit computed by
+:func:`aeroservo.analysis.stability.stability` (the continuation of the eigenvalues of the
+model's pencil, a different code path).  The late part of the response is
 dominated by the critical mode ``x(t) ≈ Re(v e^{λt})``, ``λ = σ + iω``: it decays below the
 limit and grows above it.  Two estimates of ``σ`` and ``ω`` are taken from the sampled
 time series alone, without the eigenvalues:
@@ -33,7 +33,6 @@ import control as ct
 import numpy as np
 
 from .._checks import check_in_open_interval, check_int, check_positive, check_scalar, check_speed
-from ..model.blocks import closed_loop
 from .stability import eigenvalues
 
 __all__ = [
@@ -307,7 +306,7 @@ def march(
     order = check_int("order", order, minimum=2)
     if not isinstance(signal, str):
         raise TypeError(f"signal must be the name of a closed-loop output, got {signal!r}")
-    sys = closed_loop(model, U)
+    sys = model.closed_loop(U)
     lam_all = np.linalg.eigvals(sys.A)
     if near is None:
         osc = lam_all[lam_all.imag > 1e-9 * np.abs(lam_all)]
@@ -454,7 +453,7 @@ def step_responses(model, U, T=1.0, outputs=("y", "alpha", "beta", "L"), dt=None
     T : float
         Duration [s].
     outputs : sequence of str
-        Closed-loop outputs to record (see :func:`aeroservo.model.blocks.closed_loop`).
+        Closed-loop outputs to record (the model's ``output_names``).
     dt : float, optional
         Sample step [s]; default ``π / (8 |Im λ|_max)``, at most ``π/8`` s.
 
@@ -462,7 +461,7 @@ def step_responses(model, U, T=1.0, outputs=("y", "alpha", "beta", "L"), dt=None
     -------
     StepResponses
     """
-    sys = closed_loop(model, U)
+    sys = model.closed_loop(U)
     if dt is None:
         dt = math.pi / (8 * max(np.max(np.abs(np.linalg.eigvals(sys.A).imag)), 1.0))
     t = np.arange(0.0, T + 0.5 * dt, dt)

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import check_speed_range
+from .._checks import as_speeds, check_speed_range
 from .._linalg import equilibrated_cond
 from ..errors import UnresolvedCrossingWarning
 from ..model.descriptor import Model
@@ -68,9 +68,8 @@ __all__ = [
 
 
 def _pencil(model):
-    """The model's fast pencil if it has one, else its descriptor."""
-    pencil = getattr(model, "pencil", None)
-    return pencil if pencil is not None else model.descriptor
+    """The model's pencil (:attr:`~aeroservo.model.interface.ModelBase.pencil`)."""
+    return model.pencil
 
 
 def eigenvalues(model, U):
@@ -83,7 +82,7 @@ def eigenvalues(model, U):
     U : array_like
         Flow speeds [m/s].
     """
-    E, A = _pencil(model)(np.atleast_1d(np.asarray(U, dtype=float)))[:2]
+    E, A = _pencil(model)(as_speeds(U))[:2]
     return np.linalg.eigvals(np.linalg.solve(E, A))
 
 
@@ -99,12 +98,7 @@ def speed_problem(model) -> Problem:
     nq = len(model.dof_names)
     groups = tuple(model.state_groups)
     n = len(groups)
-    deriv = getattr(pencil, "derivative", None)
-    operator = getattr(pencil, "operator", None)
-
-    # a Model's weights without re-checking the speeds (the engine's are checked values)
-    fast = isinstance(model, Model) and type(model).state_scale is Model.state_scale
-    scale = model._state_scale if fast else model.state_scale
+    scale = model.state_scale
 
     def weights(U):
         return np.asarray(scale(U))[:, nq:]
@@ -114,10 +108,10 @@ def speed_problem(model) -> Problem:
         weights=weights,
         keep=tuple(range(nq, n)),
         groups=groups[nq:],
-        derivative=deriv,
-        operator=operator,
-        parameter="U",
-        unit="m/s",
+        derivative=pencil.derivative,
+        operator=pencil.operator,
+        parameter=model.parameter,
+        unit=model.parameter_unit,
         label=model.label,
         state_names=tuple(model.state_names),
         inverse_form=not _well_conditioned_E(pencil),
@@ -132,7 +126,7 @@ E_COND_WELL = 1e4
 
 def _well_conditioned_E(pencil):
     """Whether the pencil's ``E`` is constant and well conditioned (:data:`E_COND_WELL`)."""
-    if not getattr(pencil, "constant_E", False):
+    if not pencil.constant_E:
         return False
     cond = float(equilibrated_cond(pencil(np.ones(1))[0][0]))
     return bool(np.isfinite(cond) and cond <= E_COND_WELL)
@@ -287,7 +281,5 @@ def stability_many(
         stacklevel=stacklevel,
     )
     for model, res in zip(models, results):
-        div = model.divergence_speed() if hasattr(model, "divergence_speed") else None
-        rev = model.reversal_speed() if hasattr(model, "reversal_speed") else None
-        res.divergence_static, res.reversal = div, rev
+        res.divergence_static, res.reversal = model.divergence_speed(), model.reversal_speed()
     return results

@@ -191,7 +191,7 @@ def time_response(model, U0, T=2.0, deviation=None, n_t=2001, rtol=1e-9, atol=1e
             raise ValueError(f"deviation must have shape ({n},), got {d.shape}")
     t = np.linspace(0.0, T, int(n_t))
     X_eq = model.equilibrium_states([U0])[0]
-    sys = model.system(U0)
+    sys = model.nonlinear_system(U0)
     kw = dict(method="LSODA", rtol=rtol, atol=atol)
     nl = ct.input_output_response(sys, t, 0.0, X0=X_eq + d, params={"U0": U0}, solve_ivp_kwargs=kw)
     lin_sys = model.linearize(U0)

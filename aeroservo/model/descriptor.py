@@ -24,8 +24,10 @@ from functools import cached_property
 
 import numpy as np
 
-from .._checks import as_speeds, check_nonnegative, check_scalar
-from .._linalg import solve_pencil
+from .._checks import as_speeds, check_nonnegative, check_scalar, check_speed
+from .._linalg import equilibrated_cond
+from ..errors import SingularLoopError
+from . import signals
 from .aerodynamics import (
     RISO_B1_18,
     IndicialSet,
@@ -34,6 +36,8 @@ from .aerodynamics import (
 )
 from .controllers import Controller, PressureDifference, lag_rate
 from .integrals import mode_integrals, mode_sensor_integrals, sensor_integrals, shape_integrals
+from .interface import Loop, ModelBase, sysname
+from .pencil import LaurentPencil
 from .section import Flap, Flaps, Section
 from .structure import structural_matrices
 
@@ -98,198 +102,7 @@ class Basis:
 
 
 @dataclass(frozen=True)
-class LaurentPencil:
-    """``E(U), A(U), B(U) = Σ_p U^p (E_p, A_p, B_p)``, ``p = powers``, batched evaluation.
-
-    The coefficients are stored flattened side by side, so that one evaluation at ``k``
-    speeds is a single ``(k, n_p) @ (n_p, size)`` matrix product.
-    """
-
-    powers: np.ndarray
-    coef: np.ndarray
-    shapes: tuple
-
-    #: Relative size below which a fitted term is rounding residue (see :meth:`fit`).
-    RESIDUE = 1e-11
-
-    @classmethod
-    def fit(cls, descriptor, nodes, powers=(-2, -1, 0, 1, 2)):
-        """Coefficients from ``descriptor`` at ``len(powers)`` nodes (Vandermonde solve)."""
-        powers = np.asarray(powers)
-        V = nodes[:, None] ** powers[None, :]
-        mats = descriptor(nodes)
-        flat = np.hstack([M.reshape(len(nodes), -1) for M in mats])
-        coef = np.linalg.solve(V, flat)
-        # Rounding leaves ~1e-14 residues in powers an entry does not have; far from the
-        # nodes (U0 -> 0 for p < 0, U0 -> inf for p > 0) they would grow without bound,
-        # so a term below RESIDUE of the entry's largest term at the middle node is zero.
-        mid = float(np.sqrt(nodes.min() * nodes.max()))
-        term = np.abs(coef) * mid ** powers[:, None].astype(float)
-        coef[term <= cls.RESIDUE * term.max(axis=0, keepdims=True)] = 0.0
-        return cls(powers, coef, tuple(M.shape[1:] for M in mats))
-
-    def __call__(self, U):
-        """``(E, A, B)`` at speeds ``U``, each of shape ``(len(U),) + shape`` (T.80)."""
-        U = np.atleast_1d(np.asarray(U, dtype=float))
-        return self._split(np.power.outer(U, self.powers.astype(float)) @ self.coef, U.size)
-
-    def derivative(self, U):
-        """``(dE/dU0, dA/dU0, dB/dU0)`` at speeds ``U``: ``Σ_p p U^(p-1) (E_p, A_p, B_p)``.
-
-        The closed-form derivative of the Laurent polynomial docs/theory.md (T.80), for the
-        Newton refinement of the crossings (``dλ/dU0`` from left and right eigenvectors).
-
-        Parameters
-        ----------
-        U : float or array_like
-            Flow speeds ``U0`` [m/s], > 0 (negative powers ``p`` are singular at 0).
-
-        Returns
-        -------
-        tuple of ndarray
-            ``(dE/dU0, dA/dU0, dB/dU0)``, each of shape ``(len(U),) + shape``, in the units
-            of ``E``, ``A``, ``B`` per m/s.
-        """
-        U = np.atleast_1d(np.asarray(U, dtype=float))
-        p = self.powers.astype(float)
-        V = p[None, :] * np.power.outer(U, p - 1.0)
-        return self._split(V @ self.coef, U.size)
-
-    def operator(self, U, derivative=False):
-        """``M = E⁻¹A`` at speeds ``U`` and, if asked, ``dM/dU0 = E⁻¹(A' - E' M)`` (T.80).
-
-        Where ``E`` does not depend on the speed (every model without the acceleration
-        feed-through of a pressure controller), ``M = Σ_p U0^p E⁻¹A_p`` with the products
-        ``E⁻¹A_p`` computed once: one matrix product per batch, no factorization; where
-        ``E`` varies in a few rows, the low-rank update docs/theory.md (T.118).
-
-        Parameters
-        ----------
-        U : float or array_like
-            Flow speeds ``U0`` [m/s].
-        derivative : bool
-            Also return ``dM/dU0``.
-
-        Returns
-        -------
-        M : ndarray
-            Shape ``(len(U), n, n)``, in 1/s.
-        dM : ndarray or None
-            ``dM/dU0``, same shape, in 1/m (``None`` unless asked).
-
-        Raises
-        ------
-        numpy.linalg.LinAlgError
-            Where ``E`` is exactly singular.
-        """
-        U = np.atleast_1d(np.asarray(U, dtype=float))
-        n, k = self.shapes[1][0], U.size
-        res = self._resolvent
-        if res is None:  # E varies in too many rows: one factorization per speed
-            return self._direct(U, derivative)
-        K, pw, Z, NR, pn = res
-        Y = (np.power.outer(U, pw) @ K).reshape(k, n, n)  # E0⁻¹ A(U)
-        dY = None
-        if derivative:
-            dY = ((pw[None, :] * np.power.outer(U, pw - 1.0)) @ K).reshape(k, n, n)
-        if Z is None:
-            return Y, dY
-        # E(U) = E0 + S N(U) with S the r rows where E varies: Woodbury,
-        # E⁻¹ = (I - Z C⁻¹ N) E0⁻¹, Z = E0⁻¹ S, C = I + N Z (docs/theory.md T.118)
-        r = Z.shape[1]
-        N = (np.power.outer(U, pn) @ NR).reshape(k, r, n)
-        NZ = N @ Z
-        # where the varying part dominates (|N Z| large) the update cancels: factorize
-        far = np.abs(NZ).max(axis=(1, 2)) > self.WOODBURY_MAX
-        if far.all():
-            return self._direct(U, derivative)
-        C = np.eye(r) + NZ
-        C[far] = np.eye(r)
-        Cinv = np.linalg.inv(C)  # (k, r, r)
-        if not np.all(np.isfinite(Cinv)):  # det E = 0 exactly at some speed
-            raise np.linalg.LinAlgError("E is singular")
-        ZC = Z @ Cinv  # (k, n, r)
-        M = Y - ZC @ (N @ Y)
-        if derivative:
-            dN = ((pn[None, :] * np.power.outer(U, pn - 1.0)) @ NR).reshape(k, r, n)
-            dM = dY - ZC @ (N @ dY + dN @ M)
-        else:
-            dM = None
-        if far.any():
-            Mf, dMf = self._direct(U[far], derivative)
-            M[far] = Mf
-            if derivative:
-                dM[far] = dMf
-        return M, dM
-
-    @property
-    def constant_E(self) -> bool:
-        """Whether ``E`` is the same at every speed (no acceleration feed-through of a
-        zero-lag pressure loop): then :meth:`operator` is one matrix product."""
-        res = self._resolvent
-        return res is not None and res[2] is None
-
-    #: Largest ``|N Z|`` of the low-rank update of :meth:`operator` (above it, the
-    #: update's cancellation would cost digits: the speed is factorized directly).
-    WOODBURY_MAX = 10.0
-
-    def _direct(self, U, derivative):
-        """:meth:`operator` by one factorization of ``E`` per speed."""
-        E, A = self(U)[:2]
-        if not derivative:
-            return solve_pencil(E, A)
-        dE, dA = self.derivative(U)[:2]
-        return solve_pencil(E, A, dE, dA)
-
-    @cached_property
-    def _resolvent(self):
-        """Precomputed pieces of :meth:`operator`, or None (``E`` varies in many rows).
-
-        ``(K, pw, Z, NR, pn)``: ``K`` the products ``E0⁻¹A_p`` (``(n_p, n²)``) of the
-        powers ``pw``; for an ``E`` that varies in ``r`` rows ``R``, ``Z = E0⁻¹ S``
-        (``S`` the columns ``R`` of the identity) and ``NR`` the rows ``R`` of ``E_p``
-        (``(n_p', r n)``) of the powers ``pn ≠ 0``; ``Z = NR = pn = None`` if ``E`` is
-        constant.
-        """
-        nE, nA = self._sizes[0], self._sizes[1]
-        cE, cA = self.coef[:, :nE], self.coef[:, nE : nE + nA]
-        n = self.shapes[1][0]
-        zero = self.powers == 0
-        if zero.sum() != 1:
-            return None
-        var = np.any(cE, axis=1) & ~zero
-        rows = np.nonzero(np.any(cE[var].reshape(-1, n, n) != 0, axis=(0, 2)))[0]
-        if 3 * rows.size > n:
-            return None
-        E0 = cE[zero].reshape(n, n)
-        use = np.any(cA, axis=1)
-        try:
-            K = np.linalg.solve(E0, cA[use].reshape(-1, n, n))
-            Z = np.linalg.solve(E0, np.eye(n)[:, rows]) if rows.size else None
-        except np.linalg.LinAlgError:
-            return None
-        if not np.all(np.isfinite(K)) or (Z is not None and not np.all(np.isfinite(Z))):
-            return None
-        pw = self.powers[use].astype(float)
-        if Z is None:
-            return K.reshape(int(use.sum()), n * n), pw, None, None, None
-        NR = cE[var].reshape(-1, n, n)[:, rows, :].reshape(int(var.sum()), rows.size * n)
-        return K.reshape(int(use.sum()), n * n), pw, Z, NR, self.powers[var].astype(float)
-
-    def _split(self, flat, k):
-        out, start = [], 0
-        for shape, size in zip(self.shapes, self._sizes):
-            out.append(flat[:, start : start + size].reshape((k,) + shape))
-            start += size
-        return tuple(out)
-
-    @cached_property
-    def _sizes(self):
-        return [math.prod(shape) for shape in self.shapes]
-
-
-@dataclass(frozen=True)
-class Model:
+class Model(ModelBase):
     """An airfoil section, optionally with controlled deformable flap modes, in a flow ``U0``.
 
     Parameters
@@ -551,7 +364,10 @@ class Model:
         dict
             Signal name -> coefficient array over the basis (T.79).
         """
-        U = as_speeds(U)
+        return self._rows(as_speeds(U))
+
+    def _rows(self, U):
+        """:meth:`rows` at checked speeds ``U`` (a 1-D float array, > 0)."""
         B, nq, k = self.basis, self.nq, U.size
         Uc = U[:, None]
         lc = self.loads
@@ -573,22 +389,9 @@ class Model:
         rows = {"w34": w34, "w_eff": w_eff, "F": F}
         beta_set = np.zeros((k, B.nf, B.size))
         for c in self.controllers:
-            own = {}
-            if "alpha_ctrl" in c.signals:
-                own["alpha_ctrl"] = self.aoa_row(U, c.eps_ctrl)
-                rows.setdefault("alpha_ctrl", own["alpha_ctrl"])
-            if "dp" in c.signals:
-                pc = self.pressure if len(self.controllers) == 1 else self.pressure_at(c.eps_p)
-                own["dp"] = self.dp_row(U, pc, w34, w_eff)
-                rows.setdefault("dp", own["dp"])
-            contrib = zero.copy()
-            for sig, g in c.gains(self, U).items():
-                if sig in own:
-                    r = own[sig]
-                else:  # a displacement or velocity sensor: a one in its column
-                    r = zero.copy()
-                    r[:, self._sensor_columns[sig]] = 1.0
-                contrib += g[:, None] * r
+            contrib, own = self._command_row(c, U, w34, w_eff)
+            for sig, r in own.items():
+                rows.setdefault(sig, r)
             beta_set += c.weights(self.nf)[None, :, None] * contrib[:, None, :]
         rows["beta_set"] = beta_set
         beta_cmd = beta_set.copy()
@@ -597,14 +400,36 @@ class Model:
         rows["beta_cmd"] = beta_cmd
         return rows
 
+    def _command_row(self, c, U, w34, w_eff):
+        """Controller ``c``'s command ``Σ_s g_s(U0) s`` (before its flap weights) as a row
+        over the basis, and the rows of its ``alpha_ctrl``/``dp`` sensors (T.41)-(T.45)."""
+        own = {}
+        if "alpha_ctrl" in c.signals:
+            own["alpha_ctrl"] = self._aoa_row(U, c.eps_ctrl)
+        if "dp" in c.signals:
+            pc = self.pressure if len(self.controllers) == 1 else self.pressure_at(c.eps_p)
+            own["dp"] = self._dp_row(U, pc, w34, w_eff)
+        contrib = np.zeros((U.size, self.basis.size))
+        for sig, g in c.gains(self, U).items():
+            if sig in own:
+                contrib += g[:, None] * own[sig]
+            else:  # a displacement or velocity sensor: a one in its column
+                contrib[:, self.sensor_columns[sig]] += g
+        return contrib, own
+
     @cached_property
-    def _sensor_columns(self):
+    def sensor_columns(self) -> dict:
         """Basis column of each displacement and velocity sensor (``y``, ``y_dot``, ...)."""
         B, out = self.basis, {}
         for i, d in enumerate(self.dof_names):
             out[d] = B.q.start + i
             out[f"{d}_dot"] = B.qd.start + i
         return out
+
+    @property
+    def _sensor_columns(self):
+        """Alias of :attr:`sensor_columns` (kept for the block assembly)."""
+        return self.sensor_columns
 
     def aoa_row(self, U, eps_ctrl):
         """``α_ctrl = α - ẏ/U0 + (b/U0)(ε_ctrl - ε_ea) α̇ + w_g/U0`` (paper P.18).
@@ -624,7 +449,10 @@ class Model:
         numpy.ndarray, shape (k, basis.size)
             The row of ``α_ctrl`` [rad].
         """
-        U = as_speeds(U)
+        return self._aoa_row(as_speeds(U), eps_ctrl)
+
+    def _aoa_row(self, U, eps_ctrl):
+        """:meth:`aoa_row` at checked speeds ``U``."""
         B = self.basis
         r = np.zeros((U.size, B.size))
         r[:, B.q.start + 1] = 1.0
@@ -653,9 +481,12 @@ class Model:
         numpy.ndarray, shape (k, basis.size)
             The row of ``Δp`` [Pa].
         """
-        U = as_speeds(U)
+        return self._dp_row(as_speeds(U), pc, w34, w_eff)
+
+    def _dp_row(self, U, pc, w34=None, w_eff=None):
+        """:meth:`dp_row` at checked speeds ``U``."""
         if w34 is None:
-            rows = self.rows(U)
+            rows = self._rows(U)
             w34, w_eff = rows["w34"], rows["w_eff"]
         B = self.basis
         t = pc.terms(U)
@@ -689,8 +520,11 @@ class Model:
         ``β_ctrl,j = β_cmd,j`` is substituted into the structure rows, so the acceleration
         terms of a pressure sensor enter ``E`` exactly (``det E`` may change sign).
         """
-        U = as_speeds(U)
-        rows = self.rows(U)
+        return self._descriptor(as_speeds(U))
+
+    def _descriptor(self, U, rows=None):
+        """:meth:`descriptor` at checked speeds ``U`` (``rows``: :meth:`_rows` of ``U``)."""
+        rows = self._rows(U) if rows is None else rows
         Bs, nq, nz, k, n = self.basis, self.nq, self.nz, U.size, self.n_states
         Ms, Cs, Ks, _ = self.structure
         kc = self._kc
@@ -746,31 +580,35 @@ class Model:
         entry) from :meth:`descriptor` at five speeds ``U_ref · 2^j`` (powers of two, exact
         in floating point), ``U_ref = b ω_α``.
         """
-        return LaurentPencil.fit(self.descriptor, self._pencil_nodes())
+        return LaurentPencil.fit(self._descriptor, self._pencil_nodes())
 
     def _pencil_nodes(self):
         """The speeds of the fit of :attr:`pencil`, ``U_ref · 4^j``, ``j = -2..2``."""
         U_ref = self.section.b * self.section.omega_alpha
         return U_ref * 4.0 ** np.arange(-2, 3)
 
-    def _pencil_and_descriptor(self, U):
+    def pencil_and_descriptor(self, U):
         """``(pencil, descriptor(U))`` with one evaluation of the descriptor, not two.
 
         When :attr:`pencil` is not fitted yet, the descriptor is evaluated at its nodes and
         at ``U`` in one call and the pencil fitted from the first part.  The descriptor is
         computed speed by speed (every operation is elementwise in ``U0``), so the values
-        are those of the two separate calls, bit for bit; a subclass with its own
-        ``descriptor`` or ``pencil`` gets the two calls.
+        are those of the two separate calls, bit for bit.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Flow speeds U0 [m/s].
+
+        Returns
+        -------
+        LaurentPencil, (E, A, B)
         """
-        cls = type(self)
-        if (
-            "pencil" in self.__dict__
-            or cls.descriptor is not Model.descriptor
-            or cls.pencil is not Model.pencil
-        ):
-            return self.pencil, self.descriptor(U)
+        U = as_speeds(U)
+        if "pencil" in self.__dict__:
+            return self.pencil, self._descriptor(U)
         nodes = self._pencil_nodes()
-        D = self.descriptor(np.concatenate([nodes, as_speeds(U)]))
+        D = self._descriptor(np.concatenate([nodes, U]))
         k = nodes.size
         pencil = LaurentPencil.fit(lambda _: tuple(M[:k] for M in D), nodes)
         self.__dict__["pencil"] = pencil  # as the cached property stores it
@@ -837,6 +675,215 @@ class Model:
         fl = ["flap"] if self.nf == 1 else [f"flap{j + 1}" for j in range(self.nf)]
         g = ["heave", "pitch"] + fl
         return g + g + ["wake"] * self.nz + ["actuator"] * len(self.lag_flaps)
+
+    # ------------------------------------------------------------------ outputs and loops
+    def signal_rows(self, U, names, points=None):
+        """Rows of the named signals over the basis, shape ``(k, p, basis.size)``.
+
+        Names of :func:`aeroservo.model.signals.catalogue` and ``beta_set`` (docs/theory.md
+        §8.2); ``points`` maps a sensor name (``'alpha_ctrl'``, ``'dp@-0_8'``, ...) to its
+        point ``ε``, default :func:`~aeroservo.model.signals.sensor_points`.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Flow speeds U0 [m/s].
+        names : sequence of str
+            The signals.
+        points : dict, optional
+            Sensor name -> ``ε`` (half chords from mid-chord).
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        U = as_speeds(U)
+        return self._signal_rows(U, names, points or {}, self._rows(U))
+
+    def _signal_rows(self, U, names, points, rows):
+        Bs, nf = self.basis, self.nf
+        col = dict(self.sensor_columns)
+        for i, d in enumerate(self.dof_names):
+            col[f"{d}_ddot"] = Bs.qdd.start + i
+        col.update({f"z{i + 1}": Bs.z.start + i for i in range(self.nz)})
+        col.update({n: Bs.bc + j for j, n in enumerate(signals.vector_names("beta_ctrl", nf))})
+        loads = ["L", "M"] + (["GF"] if nf == 1 else [f"GF{j + 1}" for j in range(nf)])
+        sets = signals.vector_names("beta_set", nf) if nf else []
+        (d_ctrl,), (d_p,) = (p[:1] for p in signals.sensor_points(self))
+        R = np.zeros((U.size, len(names), Bs.size))
+        for i, name in enumerate(names):
+            if name in col:
+                R[:, i, col[name]] = 1.0
+            elif name in loads:
+                R[:, i] = rows["F"][:, loads.index(name)]
+            elif name in ("w34", "w_eff"):
+                R[:, i] = rows[name]
+            elif name in sets:
+                R[:, i] = rows["beta_set"][:, sets.index(name)]
+            elif name.startswith("alpha_ctrl"):
+                R[:, i] = self._aoa_row(U, points.get(name, d_ctrl))
+            elif name.startswith("dp") and self.flap is not None:
+                pc = self.pressure_at(points.get(name, d_p))
+                R[:, i] = self._dp_row(U, pc, rows["w34"], rows["w_eff"])
+            else:
+                raise ValueError(f"signal {name!r} unknown to {self.label!r}")
+        return R
+
+    def _explicit(self, U, R, rows, matrices=None):
+        """``(C, D)`` of rows ``R (k, p, basis)``: ``β_ctrl,j = β_cmd,j`` substituted for the
+        zero-lag actuators, ``q̈ = (E⁻¹A x + E⁻¹B u)[:nq]`` (docs/theory.md §8)."""
+        Bs, nq = self.basis, self.nq
+        E, A, B = self._descriptor(U, rows) if matrices is None else matrices
+        cond = equilibrated_cond(E)
+        if not np.all(np.isfinite(cond) & (cond < 1e13)):
+            bad = U[~(np.isfinite(cond) & (cond < 1e13))][0]
+            raise SingularLoopError(
+                f"{self.label!r}: E is singular at U0={bad:g} m/s (the zero-lag pressure loop "
+                "passes through det E = 0): no explicit state-space form there"
+            )
+        R = R.copy()
+        for j in range(self.nf):
+            if j not in self.lag_flaps:
+                R += R[:, :, Bs.bc + j, None] * rows["beta_cmd"][:, None, j, :]
+                R[:, :, Bs.bc + j] = 0.0
+        M, N = np.linalg.solve(E, A), np.linalg.solve(E, B)
+        ucols = [Bs.boff + j for j in range(Bs.nf)] + [Bs.wg]
+        Rq = R[:, :, Bs.qdd]
+        return R[:, :, self._xcols] + Rq @ M[:, :nq], R[:, :, ucols] + Rq @ N[:, :nq], M, N
+
+    @property
+    def output_names(self) -> tuple:
+        """The closed loop's outputs (:func:`aeroservo.model.signals.closed_loop_names`)."""
+        return signals.closed_loop_names(self)
+
+    def output_matrices(self, U):
+        """``(C, D)`` of :attr:`output_names` with every controller closed (T.51, §8.2).
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Flow speeds U0 [m/s].
+
+        Returns
+        -------
+        C : numpy.ndarray, shape (k, p, n_states)
+        D : numpy.ndarray, shape (k, p, len(input_names))
+        """
+        U = as_speeds(U)
+        rows = self._rows(U)
+        points = {n: e for (_, e), n in signals.controller_sensors(self).items()}
+        R = self._signal_rows(U, self.output_names, points, rows)
+        return self._explicit(U, R, rows)[:2]
+
+    def system(self, U):
+        """The model at one speed ``U`` [m/s], every built-in controller closed, as a named
+        explicit ``control.StateSpace``: inputs :attr:`input_names`, outputs
+        :attr:`output_names`, states :attr:`state_names` (docs/theory.md §8).
+
+        Parameters
+        ----------
+        U : float
+            Flow speed U0 [m/s].
+
+        Returns
+        -------
+        control.StateSpace
+
+        Raises
+        ------
+        SingularLoopError
+            Where ``E`` is singular (the zero-lag pressure loop at ``det E = 0``).
+        """
+        import control as ct
+
+        u = np.array([check_speed(U)])
+        rows = self._rows(u)
+        names = self.output_names
+        points = {n: e for (_, e), n in signals.controller_sensors(self).items()}
+        C, D, M, N = self._explicit(u, self._signal_rows(u, names, points, rows), rows)
+        ins = list(self.input_names)
+        keep = slice(None) if self.flap is not None else slice(-1, None)  # rigid: w_g only
+        return ct.ss(
+            M[0],
+            N[0][:, keep],
+            C[0],
+            D[0][:, keep],
+            inputs=ins[keep],
+            outputs=list(names),
+            states=list(self.state_names),
+            name=sysname(self.label),
+        )
+
+    @property
+    def loops(self) -> tuple:
+        """One :class:`~aeroservo.model.interface.Loop` per built-in controller: its label
+        (numbered when repeated), its sensor signals and the flaps it commands."""
+        labels = [c.label for c in self.controllers]
+        out = []
+        for i, c in enumerate(self.controllers):
+            name = c.label if labels.count(c.label) == 1 else f"{c.label}{i + 1}"
+            sensor = c.signals[0] if len(c.signals) == 1 else tuple(c.signals)
+            flaps = tuple(int(j) for j in np.flatnonzero(c.weights(self.nf)))
+            out.append(Loop(name, sensor, flaps))
+        return tuple(out)
+
+    def open_loop(self, U, loop, close_others=True):
+        """The loop transfer ``G(s) = -K_c P_c(s)`` of one controller at one speed.
+
+        Broken at the controller's command ``β_set`` (entering its flaps with its weights),
+        through the plant, with the other controllers closed (``close_others``; else
+        removed), back through the controller's gains: ``1 + G = 0`` is the model's closed
+        loop (python-control's negative-feedback root locus at ``k = 1``).
+
+        Parameters
+        ----------
+        U : float
+            Flow speed U0 [m/s].
+        loop : Loop, str or int
+            One of :attr:`loops`, its name or its index.
+        close_others : bool
+            Close the other built-in controllers (sequential loop closure).
+
+        Returns
+        -------
+        control.StateSpace
+            SISO: input ``beta_set``, output ``loop`` [flap units]; states :attr:`state_names`.
+        """
+        import control as ct
+
+        i = self._loop_index(loop)
+        u = np.array([check_speed(U)])
+        c = self.controllers[i]
+        rest = tuple(x for k, x in enumerate(self.controllers) if k != i) if close_others else ()
+        m = self.replace(controller=rest or None)
+        rows = m._rows(u)
+        r = self._command_row(c, u, rows["w34"], rows["w_eff"])[0]
+        C, D, M, N = m._explicit(u, r[:, None, :], rows)
+        w = c.weights(self.nf)
+        return ct.ss(
+            M[0],
+            N[0, :, : self.nf] @ w[:, None],
+            -C[0],
+            -D[0, :, : self.nf] @ w[:, None],
+            inputs=["beta_set"],
+            outputs=["loop"],
+            states=list(self.state_names),
+            name=sysname(f"G {self.loops[i].name} {self.label} U={float(U):g}"),
+        )
+
+    def _loop_index(self, loop):
+        loops = self.loops
+        names = [lp.name for lp in loops]
+        if not loops:
+            return ModelBase.open_loop(self, None, loop)
+        if isinstance(loop, Loop) and loop in loops:
+            return loops.index(loop)
+        if isinstance(loop, str) and loop in names:
+            return names.index(loop)
+        if isinstance(loop, (int, np.integer)) and not isinstance(loop, bool):
+            if 0 <= loop < len(loops):
+                return int(loop)
+        raise ValueError(f"loop={loop!r} is not one of the loops {names} of {self.label!r}")
 
     # ------------------------------------------------------------------ static limits
     def reversal_speed(self, flap=None) -> float | None:

@@ -39,6 +39,7 @@ from __future__ import annotations
 import functools
 import math
 import warnings
+import weakref
 
 import numpy as np
 
@@ -161,7 +162,7 @@ def _pencil_reasons_many(cases):
         U = np.array(sorted({U_min, U_max}))
         try:
             if isinstance(model, Model):  # the pencil's fit and the check in one evaluation
-                pencil, (Ed, Ad, _) = model._pencil_and_descriptor(U)
+                pencil, (Ed, Ad, _) = model.pencil_and_descriptor(U)
             else:
                 pencil, (Ed, Ad, _) = model.pencil, model.descriptor(U)
             Ep, Ap, _ = pencil(U)
@@ -287,7 +288,22 @@ def _speed_reasons(model, U_min, U_max):
     if not isinstance(model, Model):
         return _k_reasons(model, U_min, U_max) + _pencil_reasons(model, U_min, U_max)
     prefetch_speed_reasons([model], [(U_min, U_max)])
-    return list(model.__dict__["_speed_reasons"][(float(U_min), float(U_max))])
+    return list(_cache_of(model)[(float(U_min), float(U_max))])
+
+
+#: The speed checks of each Model kept while it lives: ``id -> (weak reference, {range:
+#: reasons})`` (a Model is immutable, like its cached pencil).
+_SPEED_REASONS = {}
+
+
+def _cache_of(model):
+    """The kept speed checks of ``model`` (a dict ``{(U_min, U_max): reasons}``)."""
+    key = id(model)
+    entry = _SPEED_REASONS.get(key)
+    if entry is None or entry[0]() is not model:
+        ref = weakref.ref(model, lambda _, key=key: _SPEED_REASONS.pop(key, None))
+        entry = _SPEED_REASONS[key] = (ref, {})
+    return entry[1]
 
 
 def prefetch_speed_reasons(models, ranges):
@@ -305,7 +321,7 @@ def prefetch_speed_reasons(models, ranges):
     for model, (U_min, U_max) in zip(models, ranges):
         if not isinstance(model, Model):
             continue
-        cache = model.__dict__.setdefault("_speed_reasons", {})
+        cache = _cache_of(model)
         key = (float(U_min), float(U_max))
         if key not in cache and (id(model), key) not in seen:  # a model twice: once
             seen.add((id(model), key))

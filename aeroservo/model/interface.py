@@ -19,11 +19,14 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from ..errors import SingularLoopError
+
 __all__ = [
     "AeroelasticModel",
     "ModelBase",
     "Loop",
     "DescriptorPencil",
+    "sysname",
     "REQUIRED",
     "OPTIONAL",
 ]
@@ -147,27 +150,87 @@ class AeroelasticModel(Protocol):
     loops: tuple
 
     def descriptor(self, U):
-        """``(E, A, B)`` at speeds ``U`` (checked: finite, > 0, 1-D), shapes
-        ``(k, n, n)``, ``(k, n, n)``, ``(k, n, m)`` (T.51)."""
+        """``E ẋ = A x + B u`` at many parameter values at once (T.51).
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter` (checked: finite, > 0, 1-D).
+
+        Returns
+        -------
+        E, A : numpy.ndarray, shape (k, n, n)
+        B : numpy.ndarray, shape (k, n, m)
+            Columns :attr:`input_names`.
+        """
 
     def state_scale(self, U):
-        """Weights ``(k, n)`` that make the states comparable for MAC tracking (T.55)."""
+        """Weights that make the states comparable for MAC tracking (T.55).
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
+
+        Returns
+        -------
+        numpy.ndarray, shape (k, n)
+        """
 
     def replace(self, **changes):
-        """A new model with changed parameters."""
+        """A new model with changed parameters (sweeps use it).
+
+        Parameters
+        ----------
+        **changes
+            The model's own parameter names and new values.
+        """
 
     def output_matrices(self, U):
-        """``(C, D)`` of the outputs :attr:`output_names`, shapes ``(k, p, n)``, ``(k, p, m)``."""
+        """``(C, D)`` of :attr:`output_names`.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
+
+        Returns
+        -------
+        C : numpy.ndarray, shape (k, p, n)
+        D : numpy.ndarray, shape (k, p, m)
+        """
 
     def system(self, U):
-        """The plant export at one speed: an explicit, named ``control.StateSpace``."""
+        """The plant export at one parameter value: an explicit, named StateSpace.
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+        """
 
     def closed_loop(self, U):
         """Every built-in controller closed: inputs ``input_names``, outputs
-        ``output_names``."""
+        ``output_names``.
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+        """
 
     def open_loop(self, U, loop, close_others=True):
-        """The loop transfer broken at ``loop``'s flap command, the other loops closed."""
+        """The loop transfer broken at ``loop``'s flap command, the other loops closed.
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+        loop : Loop, str or int
+            One of :attr:`loops`, its name or index.
+        close_others : bool
+            Close the other loops (else remove them).
+        """
 
     def divergence_speed(self):
         """The closed-form static divergence speed [parameter unit] or None."""
@@ -176,7 +239,15 @@ class AeroelasticModel(Protocol):
         """The closed-form control reversal speed or None."""
 
     def frequency_matrix(self, U, s):
-        """The exact frequency-domain dynamic matrix ``D(s; U)``, shape ``(nq, nq)``."""
+        """The exact frequency-domain dynamic matrix ``D(s; U)``, shape ``(nq, nq)``.
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+        s : complex
+            The Laplace variable [1/s].
+        """
 
 
 def _one_speed(U, parameter="U", unit="m/s"):
@@ -189,9 +260,19 @@ def _one_speed(U, parameter="U", unit="m/s"):
     return np.array([U])
 
 
-def _sysname(label):
-    """A python-control system name from a label (no spaces or dots)."""
-    return "".join(c if c.isalnum() else "_" for c in str(label)) or "model"
+def sysname(text) -> str:
+    """A python-control system name from a label (``'.'`` is not allowed there).
+
+    Parameters
+    ----------
+    text : object
+        The label (converted with ``str``).
+
+    Returns
+    -------
+    str
+    """
+    return str(text).replace(".", "_")
 
 
 class ModelBase:
@@ -255,8 +336,8 @@ class ModelBase:
 
         u = _one_speed(U, self.parameter, self.parameter_unit)
         E, A, B = (M[0] for M in self.descriptor(u))
-        if np.linalg.cond(E) > 1e12:
-            raise ValueError(
+        if not np.linalg.cond(E) < 1e13:
+            raise SingularLoopError(
                 f"{self.label!r} at {self.parameter}={float(U)!r} {self.parameter_unit} has a "
                 "singular E: it has no explicit state-space form"
             )
@@ -269,12 +350,22 @@ class ModelBase:
             states=list(self.state_names),
             inputs=list(self.input_names),
             outputs=list(self.output_names),
-            name=_sysname(self.label),
+            name=sysname(self.label),
         )
 
     def closed_loop(self, U):
         """Every built-in controller closed (default :meth:`system`: the descriptor has
-        them closed already)."""
+        them closed already).
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+
+        Returns
+        -------
+        control.StateSpace
+        """
         return self.system(U)
 
     @property
@@ -284,6 +375,15 @@ class ModelBase:
 
     def open_loop(self, U, loop, close_others=True):
         """The loop transfer of ``loop`` (default: refused, the model has no loops).
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+        loop : Loop, str or int
+            One of :attr:`loops`, its name or index.
+        close_others : bool
+            Close the other loops.
 
         Raises
         ------
@@ -304,7 +404,20 @@ class ModelBase:
         return None
 
     def frequency_matrix(self, U, s):
-        """The exact frequency-domain dynamic matrix (default: not available)."""
+        """The exact frequency-domain dynamic matrix (default: not available).
+
+        Parameters
+        ----------
+        U : float
+            Value of :attr:`parameter`.
+        s : complex
+            The Laplace variable [1/s].
+
+        Raises
+        ------
+        NotImplementedError
+            Always, unless a model overrides it.
+        """
         raise NotImplementedError(
             f"{self.label!r} ({type(self).__name__}) has no frequency_matrix: the "
             "frequency-domain solution needs the exact dynamic matrix D(s; U)"

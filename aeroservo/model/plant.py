@@ -42,11 +42,12 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from .._checks import as_speeds
+from .._checks import as_speeds, check_speed
 from . import signals
 from .blocks import sysname
 from .controllers import Controller
 from .descriptor import Model
+from .interface import Loop, ModelBase
 
 __all__ = [
     "PLANT_INPUTS",
@@ -324,7 +325,7 @@ def feedback_gain(P, C) -> ct.StateSpace:
     return ct.ss([], [], [], K, inputs=P.output_labels, outputs=P.input_labels)
 
 
-class ControlledModel:
+class ControlledModel(ModelBase):
     """A user-defined controller closed around the plant, for :func:`stability`.
 
     Parameters
@@ -400,6 +401,72 @@ class ControlledModel:
                 f"controller inputs {bad} are not plant outputs; the plant has {', '.join(outs)}"
             )
         self.name = name
+
+    def replace(self, **changes) -> ControlledModel:
+        """A copy with some of the constructor's arguments changed (validated again).
+
+        Parameters
+        ----------
+        **changes
+            ``model``, ``controller``, ``eps_ctrl``, ``eps_p``, ``controller_scale``,
+            ``name``.
+        """
+        args = {
+            "model": self.model,
+            "controller": self._controller,
+            "eps_ctrl": self.eps_ctrl,
+            "eps_p": self.eps_p,
+            "controller_scale": self.controller_scale,
+            "name": self.name,
+        }
+        bad = sorted(set(changes) - set(args))
+        if bad:
+            raise TypeError(f"ControlledModel.replace got unknown fields {bad}; use {list(args)}")
+        args.update(changes)
+        model, controller = args.pop("model"), args.pop("controller")
+        return ControlledModel(model, controller, **args)
+
+    @property
+    def loops(self) -> tuple:
+        """The one loop of the user's controller: its inputs and the flaps it commands."""
+        sensor = self.signals[0] if len(self.signals) == 1 else self.signals
+        return (Loop("controller", sensor, self.commands),)
+
+    def open_loop(self, U, loop="controller", close_others=True):
+        """The loop transfer ``G(s) = -K(s) P(s)`` broken at the controller's flap commands.
+
+        ``P`` is the plant from the commanded ``beta_set`` to the controller's inputs
+        (:func:`plant`); ``1 + G = 0`` (negative feedback, ``k = 1``) is the closed loop.
+        There are no other loops, so ``close_others`` has nothing to close.
+
+        Parameters
+        ----------
+        U : float
+            Flow speed U0 [m/s].
+        loop : Loop, str or int
+            The controller's loop (``'controller'``, ``0`` or ``self.loops[0]``).
+        close_others : bool
+            Unused (one loop).
+
+        Returns
+        -------
+        control.StateSpace
+            Inputs the commanded ``beta_set``, outputs ``loop`` (``loop[i]`` for several).
+        """
+        if loop not in (0, "controller", self.loops[0]):
+            raise ValueError(f"loop={loop!r} is not the one loop 'controller' of {self.label!r}")
+        U = check_speed(U)
+        P = plant(self.model, U, self.eps_ctrl, self.eps_p)
+        ins = [signals.vector_names("beta_set", self.model.nf)[j] for j in self.commands]
+        Pi = [P.input_labels.index(n) for n in ins]
+        Po = [P.output_labels.index(n) for n in self.signals]
+        K = self.controller_at(U)
+        Ps = ct.ss(P.A, P.B[:, Pi], P.C[Po], P.D[np.ix_(Po, Pi)])
+        G = -(ct.ss(K.A, K.B, K.C, K.D) * Ps)
+        outs = ["loop"] if G.noutputs == 1 else [f"loop[{i}]" for i in range(G.noutputs)]
+        return ct.ss(
+            G.A, G.B, G.C, G.D, inputs=ins, outputs=outs, name=sysname(f"G {self.label} U={U:g}")
+        )
 
     # ------------------------------------------------------------------ controller
     def controller_at(self, U) -> ct.StateSpace:
@@ -529,7 +596,7 @@ class ControlledModel:
         E, A, B : numpy.ndarray
             The closed-loop descriptor matrices (T.51).
         """
-        U = np.atleast_1d(np.asarray(U, dtype=float))
+        U = as_speeds(U)
         pm = plant_matrices(self.model, U, self.eps_ctrl, self.eps_p)
         C, D = pm.select(self.signals)
         Ak, Bk, Ck, Dk = self._controller_arrays(U)

@@ -30,8 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import as_speeds
-
 __all__ = [
     "Signal",
     "DEFAULT_EPS_CTRL",
@@ -186,41 +184,63 @@ def output_rows(model, U, eps_ctrl=None, eps_p=None) -> dict:
     """
     pc_ctrl, pc_p = sensor_points(model, eps_ctrl, eps_p)
     m0 = model if model.controller is None else model.replace(controller=None)
-    U = as_speeds(U)
-    Bs, nq = m0.basis, m0.nq
-    rows = m0.rows(U)
-    k = U.size
+    points = {"alpha_ctrl": pc_ctrl[0], "dp": pc_p[0]}
+    points.update({point_name("alpha_ctrl", e): e for e in pc_ctrl})
+    points.update({point_name("dp", e): e for e in pc_p})
+    names = [s.name for s in catalogue(m0, pc_ctrl, pc_p)]
+    R = m0.signal_rows(U, names, points)
+    return {name: R[:, i] for i, name in enumerate(names)}
+
+
+def controller_sensors(model) -> dict:
+    """The controllers' sensor points and their closed-loop signal names.
+
+    One point of a kind keeps the plain name (``alpha_ctrl``, ``dp``); several points are
+    ``alpha_ctrl@<ε>``, ``dp@<ε>`` (:func:`point_name`), as in the block assembly.
+
+    Parameters
+    ----------
+    model : Model
+        Its controllers set the points.
+
+    Returns
+    -------
+    dict
+        ``{(signal, ε): name}`` with ``signal`` ``'alpha_ctrl'`` or ``'dp'``.
+    """
     out = {}
-
-    def unit(col):
-        r = np.zeros((k, Bs.size))
-        r[:, col] = 1.0
-        return r
-
-    for i, d in enumerate(m0.dof_names):
-        out[d] = unit(Bs.q.start + i)
-    for i, d in enumerate(m0.dof_names):
-        out[f"{d}_dot"] = unit(Bs.qd.start + i)
-    for i, d in enumerate(m0.dof_names):
-        out[f"{d}_ddot"] = unit(Bs.qdd.start + i)
-    gf = ["GF"] if m0.nf == 1 else [f"GF{j + 1}" for j in range(m0.nf)]
-    for i, name in enumerate(["L", "M"] + gf[: nq - 2]):
-        out[name] = rows["F"][:, i, :]
-    out["w34"], out["w_eff"] = rows["w34"], rows["w_eff"]
-    for i in range(m0.nz):
-        out[f"z{i + 1}"] = unit(Bs.z.start + i)
-    for j, e in enumerate(pc_ctrl):
-        r = m0.aoa_row(U, e)
-        if j == 0:
-            out["alpha_ctrl"] = r
-        if len(pc_ctrl) > 1:
-            out[point_name("alpha_ctrl", e)] = r
-    for j, e in enumerate(pc_p):
-        r = m0.dp_row(U, m0.pressure_at(e), rows["w34"], rows["w_eff"])
-        if j == 0:
-            out["dp"] = r
-        if len(pc_p) > 1:
-            out[point_name("dp", e)] = r
-    for j, name in enumerate(vector_names("beta_ctrl", m0.nf)):
-        out[name] = unit(Bs.bc + j)
+    for signal, field in (("alpha_ctrl", "eps_ctrl"), ("dp", "eps_p")):
+        pts = []
+        for c in model.controllers:
+            if signal in c.signals and float(getattr(c, field)) not in pts:
+                pts.append(float(getattr(c, field)))
+        for e in pts:
+            out[(signal, e)] = signal if len(pts) == 1 else point_name(signal, e)
     return out
+
+
+def closed_loop_names(model) -> tuple:
+    """The outputs of the model's closed loop, in order: displacements, velocities,
+    accelerations, loads, downwashes, wake states, the controllers' sensors, ``beta_set``
+    (with a controller) and ``beta_ctrl`` (with a flap), the outputs of the block assembly.
+
+    Parameters
+    ----------
+    model : Model
+        The section model, with or without flap modes and controllers.
+
+    Returns
+    -------
+    tuple of str
+    """
+    dofs = model.dof_names
+    names = list(dofs) + [f"{d}_dot" for d in dofs] + [f"{d}_ddot" for d in dofs]
+    gf = ["GF"] if model.nf == 1 else [f"GF{j + 1}" for j in range(model.nf)]
+    names += ["L", "M"] + gf + ["w34", "w_eff"]
+    names += [f"z{i + 1}" for i in range(model.nz)]
+    names += list(controller_sensors(model).values())
+    if model.controllers:
+        names += vector_names("beta_set", model.nf)
+    if model.flap is not None:
+        names += vector_names("beta_ctrl", model.nf)
+    return tuple(names)

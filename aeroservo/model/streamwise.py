@@ -87,8 +87,10 @@ from .._checks import (
     check_finite,
     check_nonnegative,
     check_positive,
+    check_speed,
 )
 from .aerodynamics import RISO_B1_18, IndicialSet
+from .interface import ModelBase
 from .section import Section
 
 __all__ = [
@@ -195,7 +197,7 @@ class Equilibrium:
 
 
 @dataclass(frozen=True)
-class StreamwiseModel:
+class StreamwiseModel(ModelBase):
     """Rigid section with streamwise, heave and pitch DOFs in HGM attached flow (docs/theory.md §7).
 
     Parameters
@@ -214,9 +216,9 @@ class StreamwiseModel:
 
     Notes
     -----
-    Duck-typed for :func:`aeroservo.analysis.stability.stability`: :meth:`descriptor`
-    (the linearization about the static equilibrium at each speed, ``E = I``),
-    :meth:`state_scale`, :attr:`state_groups`, :attr:`dof_names`, :attr:`label`.
+    An :class:`~aeroservo.model.interface.AeroelasticModel`: :meth:`descriptor` is the
+    linearization about the static equilibrium at each speed (``E = I``), :meth:`system`
+    its ``control.StateSpace``; :meth:`nonlinear_system` is the nonlinear model.
     """
 
     section: Section
@@ -353,7 +355,7 @@ class StreamwiseModel:
         dX, Y = self._terms(X, u, U0)
         return np.stack(np.broadcast_arrays(*dX)), np.stack(np.broadcast_arrays(*Y))
 
-    def system(self, U0=50.0, name=None) -> ct.NonlinearIOSystem:
+    def nonlinear_system(self, U0=50.0, name=None) -> ct.NonlinearIOSystem:
         """The model as a python-control nonlinear I/O system (``ct.nlsys``).
 
         The equations of docs/theory.md (T.61)-(T.72).
@@ -469,7 +471,7 @@ class StreamwiseModel:
         if method == "closed_form":
             X = self.equilibrium_states([U0])[0]
         elif method == "find_eqpt":
-            sys = self.system(U0)
+            sys = self.nonlinear_system(U0)
             X, _ = ct.find_eqpt(sys, np.zeros(self.n_states), np.zeros(2), params={"U0": U0})
             if X is None:
                 raise RuntimeError(f"find_eqpt found no equilibrium at U0={U0} m/s")
@@ -517,7 +519,7 @@ class StreamwiseModel:
     def linearize(self, U0, name=None) -> ct.StateSpace:
         """The linearization about the static equilibrium at ``U0`` as a ``ct.StateSpace``.
 
-        Signals named as in :meth:`system` (deviations from the equilibrium).
+        Signals named as in :meth:`nonlinear_system` (deviations from the equilibrium).
 
         Parameters
         ----------
@@ -542,7 +544,46 @@ class StreamwiseModel:
             name=name or f"streamwise_lin_{U0:g}",
         )
 
-    # ------------------------------------------------------------------ stability duck type
+    # ------------------------------------------------------------------ the model contract
+    @property
+    def input_names(self) -> tuple:
+        """``('u_g', 'w_g')``: streamwise and vertical gust [m/s]."""
+        return INPUTS
+
+    @property
+    def output_names(self) -> tuple:
+        """The outputs of :meth:`nonlinear_system` (deviations in the linearization)."""
+        return OUTPUTS
+
+    def output_matrices(self, U):
+        """``(C, D)`` of the linearization at speeds ``U`` (:meth:`jacobians`).
+
+        Parameters
+        ----------
+        U : float or array_like
+            Flow speeds ``U0`` [m/s].
+
+        Returns
+        -------
+        C : ndarray, shape (k, p, n)
+        D : ndarray, shape (k, p, 2)
+        """
+        return self.jacobians(U)[2:]
+
+    def system(self, U):
+        """The linearization at ``U`` as a named ``control.StateSpace`` (:meth:`linearize`).
+
+        Parameters
+        ----------
+        U : float
+            Flow speed U0 [m/s].
+
+        Returns
+        -------
+        control.StateSpace
+        """
+        return self.linearize(check_speed(U))
+
     def descriptor(self, U):
         """``E ẋ = A x + B u`` of the linearization at many speeds (``E = I``).
 
