@@ -1,22 +1,58 @@
-"""The package's layers, checked from its source: no upward import, no import cycle.
+"""The package's layers, checked from its source: no import outside the allowed ones, no
+import cycle.
 
-Independent source: the layer order written in ``CONTRIBUTING.md`` (base < model < analysis
-< paper < plotting < cli).  Every ``import`` statement of every module, at module level or
-inside a function, is read with :mod:`ast`; the one allowed upward import is the lazy
-``aeroservo.plotting`` import inside a result's ``plot`` method (python-control's
-``*_response(...).plot()`` pattern), and plotting itself may import no numerics.
+Independent source: the layer table of ``CONTRIBUTING.md`` (its "may import" column), read
+here, so the written rule and the checked one cannot drift.  Every ``import`` statement of
+every module, at module level or inside a function, is read with :mod:`ast`.  Plotting is
+the leaf at the bottom: it imports nothing of the package, and every layer may import it
+(a result's ``plot()`` method imports its figure lazily, python-control's pattern) — an
+ordinary downward import, no exception.  The ``files`` layer (``aeroservo/files/``) sits
+beside the model: it may import base and model, and the analyses may not import it; the
+check holds whether or not the folder exists yet.
 """
 
 from __future__ import annotations
 
 import ast
 import pathlib
+import re
 
 import pytest
 
-PKG = pathlib.Path(__file__).resolve().parents[1] / "aeroservo"
-LAYERS = {"base": 0, "model": 1, "analysis": 2, "paper": 3, "plotting": 4, "cli": 5}
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+PKG = ROOT / "aeroservo"
 BASE = {"_version", "_checks", "errors", "_compat", "_io", "_assign", "_linalg"}
+
+
+def _table():
+    """``{layer: set of layers it may import}`` from CONTRIBUTING.md's layer table."""
+    text = (ROOT / "CONTRIBUTING.md").read_text(encoding="utf-8")
+    rows = [r for r in text.splitlines() if r.startswith("| ") and r.count("|") == 5]
+    cells = [[c.strip() for c in r.strip("|").split("|")] for r in rows]
+    cells = [c for c in cells if c[0] not in ("layer",)]
+    names = [c[0] for c in cells]
+    allowed = {}
+    for name, _, _, may in cells:
+        if may == "everything":
+            allowed[name] = set(names)
+        else:
+            words = set(re.findall(r"[a-z]+", may))
+            allowed[name] = {n for n in names if n in words} | {name}
+    return allowed
+
+
+ALLOWED = _table()
+LAYERS = tuple(ALLOWED)
+
+
+def test_the_table_has_every_layer_and_plotting_is_the_leaf():
+    assert set(LAYERS) == {"plotting", "base", "model", "files", "analysis", "paper", "cli"}
+    assert ALLOWED["plotting"] == {"plotting"}  # imports nothing of the package
+    assert all("plotting" in a for a in ALLOWED.values())  # everything may import it
+    assert "files" not in ALLOWED["analysis"] and "files" not in ALLOWED["model"]
+    assert ALLOWED["files"] == {"base", "model", "files", "plotting"}
+    assert ALLOWED["analysis"] == {"base", "model", "analysis", "plotting"}
+    assert ALLOWED["cli"] == set(LAYERS)
 
 
 def _module_name(path):
@@ -40,30 +76,23 @@ def _layer(name):
 
 
 def _imports(path):
-    """``(imported module, inside a 'plot' function?)`` for every import in ``path``."""
+    """Every ``aeroservo`` module imported by ``path`` (module level or in a function)."""
     name = _module_name(path)
     package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
-    tree = ast.parse(path.read_text())
+    tree = ast.parse(path.read_text(encoding="utf-8"))
     out = []
-
-    def visit(node, in_plot):
-        for child in ast.iter_child_nodes(node):
-            plot = in_plot or (isinstance(child, ast.FunctionDef) and child.name == "plot")
-            if isinstance(child, ast.ImportFrom):
-                if child.level:
-                    base = package.split(".")
-                    base = base[: len(base) - (child.level - 1)]
-                    mod = ".".join(base + ([child.module] if child.module else []))
-                else:
-                    mod = child.module or ""
-                targets = [mod] if child.module else [f"{mod}.{a.name}" for a in child.names]
-                out.extend((t, plot) for t in targets)
-            elif isinstance(child, ast.Import):
-                out.extend((a.name, plot) for a in child.names)
-            visit(child, plot)
-
-    visit(tree, False)
-    return [(m, p) for m, p in out if m.split(".")[0] == "aeroservo"]
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - (node.level - 1)]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            out += [mod] if node.module else [f"{mod}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+    return [m for m in out if m.split(".")[0] == "aeroservo"]
 
 
 MODULES = sorted(PKG.rglob("*.py"))
@@ -78,21 +107,13 @@ def test_every_module_has_a_layer():
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: _module_name(p))
-def test_no_upward_import(path):
+def test_imports_only_allowed_layers(path):
     name = _module_name(path)
     here = _layer(name)
     if here is None:
         return  # aeroservo/__init__.py: the lazy namespace of every layer
-    bad = []
-    for target, in_plot in _imports(path):
-        there = _layer(target)
-        if there is None:
-            bad.append(target)
-        elif here == "plotting" and there in ("model", "analysis", "paper"):
-            bad.append(target)  # the leaf imports no numerics
-        elif LAYERS[there] > LAYERS[here] and not (there == "plotting" and in_plot):
-            bad.append(target)
-    assert bad == [], f"{name} ({here}) imports from above: {bad}"
+    bad = [t for t in _imports(path) if _layer(t) not in ALLOWED[here]]
+    assert bad == [], f"{name} ({here}) imports outside {sorted(ALLOWED[here])}: {bad}"
 
 
 def test_no_import_cycle_between_modules():
@@ -100,13 +121,12 @@ def test_no_import_cycle_between_modules():
     names = {_module_name(p) for p in MODULES}
     for p in MODULES:
         deps = set()
-        for target, _ in _imports(p):
+        for target in _imports(p):
             while target and target not in names:
                 target = target.rpartition(".")[0]
             if target and target != _module_name(p):
                 deps.add(target)
         graph[_module_name(p)] = deps
-    # Only module-to-module edges within one layer or downward can form a cycle; find any.
     state, cycle = {}, []
 
     def dfs(u, stack):
@@ -123,6 +143,4 @@ def test_no_import_cycle_between_modules():
     for u in graph:
         if not state.get(u):
             dfs(u, [u])
-    # A lazy 'plot' import back into plotting is not a load-time cycle; drop those.
-    cycles = [c for c in cycle if not any(x.startswith("aeroservo.plotting") for x in c)]
-    assert cycles == []
+    assert cycle == []

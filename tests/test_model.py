@@ -450,3 +450,31 @@ def test_block_assembly_rejects_what_it_cannot_build():
     K = ct.ss([], [], [], [[-500.0, -25.0]], inputs=["y", "y_dot"], outputs=["beta_set"])
     with pytest.raises(TypeError, match="ControlledModel"):
         closed_loop(ControlledModel(reference_model("flap"), K), 50.0)
+
+
+def test_speeds_are_checked_once_at_the_public_boundary(monkeypatch):
+    """descriptor, rows, state_scale and the closed loop's outputs check their speeds once
+    (the internal rows, sensor rows and descriptor take the checked array), and refuse a
+    bad speed naming it."""
+    import aeroservo.model.descriptor as desc
+
+    m = reference_model("dp_08")
+    calls = []
+    real = desc.as_speeds
+
+    def counting(U):
+        calls.append(1)
+        return real(U)
+
+    monkeypatch.setattr(desc, "as_speeds", counting)
+    for f in (m.descriptor, m.rows, m.state_scale, m.output_matrices):
+        calls.clear()
+        f([30.0, 60.0])
+        assert len(calls) == 1, f.__name__
+    monkeypatch.undo()
+    for f in (m.descriptor, m.rows, m.state_scale, m.output_matrices):
+        for bad in ([0.0], [np.inf], [[1.0, 2.0]], [-3.0]):
+            with pytest.raises(ValueError, match="flow speeds U0"):
+                f(bad)
+    with pytest.raises(ValueError, match="U"):
+        m.system(-1.0)

@@ -182,9 +182,9 @@ def plant_matrices(model, U, eps_ctrl=None, eps_p=None) -> PlantMatrices:
     PlantMatrices
         ``A, B, C, D`` batched over the speeds, with input, output and state names.
     """
-    rows = output_rows(model, U, eps_ctrl, eps_p)
     m0 = _uncontrolled(model)
     U = as_speeds(U)
+    rows = signals.output_rows(model, U, eps_ctrl, eps_p)
     E0, A0, B0 = m0.pencil(U)
     A = np.linalg.solve(E0, A0)
     Bu = np.linalg.solve(E0, B0)  # columns [beta_off (nf), w_g]

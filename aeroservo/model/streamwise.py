@@ -427,7 +427,10 @@ class StreamwiseModel(ModelBase):
         ValueError
             At the static divergence speed, or without heave stiffness (``omega_y = 0``).
         """
-        U = as_speeds(U)
+        return self._equilibrium_states(as_speeds(U))
+
+    def _equilibrium_states(self, U):
+        """:meth:`equilibrium_states` at checked speeds ``U``."""
         s, p = self.section, self.profile
         q = s.rho * U**2 * s.b
         g = q * s.b * (s.eps_ea + 0.5) * p.C_La
@@ -504,7 +507,7 @@ class StreamwiseModel(ModelBase):
             ``[u_g, w_g]`` [m/s].
         """
         U = as_speeds(U)
-        X0 = self.equilibrium_states(U) if X_eq is None else np.atleast_2d(X_eq)
+        X0 = self._equilibrium_states(U) if X_eq is None else np.atleast_2d(X_eq)
         n, k = self.n_states, U.size
         m = len(INPUTS)
         # Perturbations: columns 0..n-1 states, n..n+m-1 inputs; shape (n or m, n+m, k).
