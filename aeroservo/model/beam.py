@@ -610,9 +610,12 @@ def beam_modes(
         n_modes = check_int("n_modes", n_modes, minimum=1)
         if n_modes > n:
             raise ValueError(f"n_modes={n_modes} exceeds the {n} dofs of {n_elements} elements")
-    lam, vec = scipy.linalg.eigh(mats.stiffness(Om), mats.M)
-    keep = slice(None) if n_modes is None else slice(0, n_modes)
-    lam, vec = lam[keep], vec[:, keep]
+    subset = None if n_modes is None else [0, n_modes - 1]
+    K = mats.stiffness(Om)
+    lam, vec = scipy.linalg.eigh(K, mats.M, subset_by_index=subset)
+    # Rayleigh quotients: eigenvalues to rounding whatever the tolerance of the subset driver
+    vec = vec / np.sqrt(np.einsum("im,ij,jm->m", vec, mats.M, vec))
+    lam = np.einsum("im,ij,jm->m", vec, K, vec)
     freqs = np.sign(lam) * np.sqrt(np.abs(lam))
     kinds, energy = _kinds(mats, vec)
     names = _names(kinds)

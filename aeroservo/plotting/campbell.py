@@ -56,9 +56,9 @@ def plot_beam_modes(modes, ax=None, n_modes=None):
             col = KIND_COLOURS[_kind(name)]
             ls = _LINESTYLES[(_order(name) - 1) % 4]
             lab = f"{name}, {modes.frequencies[k] / (2 * np.pi):.3g} Hz"
-            ax_b.plot(r, modes.shapes["w"][:, k], color=col, ls=ls, marker=".", ms=3, label=lab)
-            if "v" in modes.shapes and _kind(name) == "edge":
-                ax_b.plot(r, modes.shapes["v"][:, k], color=col, ls=ls, marker="x", ms=3)
+            edge = "v" in modes.shapes and _kind(name) == "edge"
+            shape, mk = (modes.shapes["v"], "x") if edge else (modes.shapes["w"], ".")
+            ax_b.plot(r, shape[:, k], color=col, ls=ls, marker=mk, ms=3, label=lab)
             ax_t.plot(r, modes.shapes["theta"][:, k], color=col, ls=ls, marker=".", ms=3)
         ax_b.set_xlabel(r"span $r$ [m]")
         ax_b.set_ylabel(r"bending $w$ (edge modes: $v$, $\times$) [m kg$^{-1/2}$]")
@@ -66,7 +66,9 @@ def plot_beam_modes(modes, ax=None, n_modes=None):
         ax_t.set_ylabel(r"twist $\theta$ [rad kg$^{-1/2}$]")
         ax_b.set_title("Bending, mass-normalised")
         ax_t.set_title("Twist, mass-normalised")
-        ax_b.legend(loc="upper left", fontsize="small")
+        ax_b.figure.legend(
+            *ax_b.get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize="small"
+        )
     return ax
 
 
@@ -128,7 +130,12 @@ def plot_campbell(result, ax=None, per_rev=None, hz=True, damping=True):
         axes[0].set_xlabel(r"rotor speed $\Omega$ [rpm]" if hz else r"rotor speed $\Omega$ [rad/s]")
         axes[0].set_ylabel("frequency [Hz]" if hz else r"frequency $\omega$ [rad/s]")
         axes[0].set_title(f"Campbell diagram: {result.label}")
-        axes[0].legend(loc="upper left", fontsize="small", ncol=2)
+        axes[0].figure.legend(
+            *axes[0].get_legend_handles_labels(),
+            loc="outside lower center",
+            ncol=min(len(result.names), 6),
+            fontsize="small",
+        )
         if two:
             axes[1].axhline(0, color="0.5", lw=0.7)
             axes[1].set_xlabel(axes[0].get_xlabel())

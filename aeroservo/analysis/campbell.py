@@ -1,0 +1,250 @@
+"""Campbell diagrams: frequencies and damping of named blade modes against rotor speed.
+
+:func:`campbell` evaluates a model's descriptor over rotor speeds Ω in one batch, solves the
+eigenvalue problems (one batched ``eig``), and follows each mode from speed to speed by the
+modal assurance criterion of its weighted eigenvector (an optimal assignment between
+neighbours, docs/rotor.md §5). A branch is named at the first speed by the structural
+coordinate that dominates it. Zero crossings of a damping ratio are the flutter onsets
+(interpolated linearly between the two speeds that bracket them).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .._checks import check_int, check_real
+from .._io import ResultMixin
+from ..model.rotor import RotorModel
+
+__all__ = ["CampbellResult", "campbell"]
+
+
+@dataclass
+class CampbellResult(ResultMixin):
+    """Frequencies and damping ratios of the blade modes against rotor speed.
+
+    Attributes
+    ----------
+    label : str
+    rotor_speed : ndarray, shape (k,)
+        Ω [rad/s].
+    frequencies : ndarray, shape (k, n)
+        Damped frequency ``Im λ`` of each mode [rad/s].
+    damping_ratio : ndarray, shape (k, n)
+        ``-Re λ / |λ|`` [-].
+    names : list of str
+        Mode names (``'1st flap'``, ...).
+    eigenvalues : ndarray of complex, shape (k, n)
+    per_rev : tuple of int
+        The per-revolution lines drawn (``p Ω``).
+    rated_speed : float or None
+        Rated rotor speed [rad/s].
+    tip_radius : float or None
+        Tip radius [m] (tip speeds of the onsets).
+    onsets : list of dict
+        Flutter onsets: ``mode``, ``Omega`` [rad/s], ``rpm``, ``frequency`` [rad/s],
+        ``tip_speed`` [m/s], ``ratio_to_rated``.
+    min_mac : ndarray, shape (k - 1, n)
+        MAC between each branch's neighbouring eigenvectors (near 1: well tracked).
+    """
+
+    label: str
+    rotor_speed: np.ndarray
+    frequencies: np.ndarray
+    damping_ratio: np.ndarray
+    names: list
+    eigenvalues: np.ndarray = field(repr=False)
+    per_rev: tuple = (1, 3, 6)
+    rated_speed: float | None = None
+    tip_radius: float | None = None
+    onsets: list = field(default_factory=list)
+    min_mac: np.ndarray = field(default=None, repr=False)
+
+    @property
+    def markers(self) -> dict:
+        """Vertical lines of the figure: rated speed and flutter onsets [rad/s]."""
+        out = {}
+        if self.rated_speed is not None:
+            out["rated"] = self.rated_speed
+        for o in self.onsets[:1]:
+            out[f"flutter ({o['mode']})"] = o["Omega"]
+        return out
+
+    def _table_rows(self) -> list:
+        rows = []
+        for i, Om in enumerate(self.rotor_speed):
+            for j, name in enumerate(self.names):
+                rows.append(
+                    {
+                        "Omega_rad_s": float(Om),
+                        "rpm": float(Om) * 30 / math.pi,
+                        "mode": name,
+                        "omega_rad_s": float(self.frequencies[i, j]),
+                        "f_Hz": float(self.frequencies[i, j]) / (2 * math.pi),
+                        "zeta": float(self.damping_ratio[i, j]),
+                    }
+                )
+        return rows
+
+    def frequency_of(self, name, Omega=None):
+        """The frequency [rad/s] of mode ``name``, at every speed or interpolated at ``Omega``.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+        Omega : float, optional
+            Rotor speed [rad/s] inside the sweep.
+        """
+        if name not in self.names:
+            raise ValueError(f"mode {name!r} is not in this Campbell diagram; have {self.names}")
+        f = self.frequencies[:, self.names.index(name)]
+        return f if Omega is None else float(np.interp(float(Omega), self.rotor_speed, f))
+
+    def plot(self, ax=None, per_rev=None, hz=True, damping=True):
+        """The Campbell diagram (:func:`aeroservo.plotting.campbell.plot_campbell`).
+
+        Parameters
+        ----------
+        ax : axes or sequence of axes, optional
+        per_rev : sequence of int, optional
+        hz : bool
+            Hz against rpm (else rad/s against rad/s).
+        damping : bool
+            Add the damping panel.
+        """
+        from ..plotting.campbell import plot_campbell
+
+        return plot_campbell(self, ax=ax, per_rev=per_rev, hz=hz, damping=damping)
+
+
+def _weighted_vectors(model, Om, X, lam):
+    """Displacement parts of the eigenvectors, weighted by the model's state scale."""
+    nq = len(model.dof_names)
+    W = model.state_scale(Om)  # (k, n)
+    Y = X * W[:, :, None]
+    # a mode's displacement part and its velocity part divided by λ carry the same shape
+    return Y[:, nq : 2 * nq, :], lam
+
+
+def _mac(a, b):
+    num = np.abs(a.conj().T @ b) ** 2
+    den = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+    return num / np.where(den > 0, den, 1.0)
+
+
+def _onsets(Om, zeta, freqs, names, rated, tip):
+    out = []
+    for j, name in enumerate(names):
+        z = zeta[:, j]
+        for i in range(len(Om) - 1):
+            if z[i] > 0 >= z[i + 1]:
+                t = z[i] / (z[i] - z[i + 1])
+                Om_f = float(Om[i] + t * (Om[i + 1] - Om[i]))
+                f_f = float(freqs[i, j] + t * (freqs[i + 1, j] - freqs[i, j]))
+                out.append(
+                    {
+                        "mode": name,
+                        "Omega": Om_f,
+                        "rpm": Om_f * 30 / math.pi,
+                        "frequency": f_f,
+                        "tip_speed": None if tip is None else Om_f * tip,
+                        "ratio_to_rated": None if rated is None else Om_f / rated,
+                    }
+                )
+                break
+    return sorted(out, key=lambda o: o["Omega"])
+
+
+def campbell(
+    model, rotor_speeds, n_modes=None, per_rev=(1, 3, 6), rated_speed=None, tip_radius=None
+):
+    """The Campbell diagram of a rotor model (docs/rotor.md §5).
+
+    Parameters
+    ----------
+    model : RotorModel or any model swept over the rotor speed
+        Its :attr:`parameter` must be ``'Omega'``.
+    rotor_speeds : array_like
+        Rotor speeds Ω [rad/s], increasing, at least 2, >= 0.
+    n_modes : int, optional
+        Branches followed (default: every structural coordinate of the model).
+    per_rev : sequence of int
+        Per-revolution lines of the figure.
+    rated_speed : float, optional
+        Rated speed [rad/s] (default: a :class:`RotorModel`'s ``rated_speed``).
+    tip_radius : float, optional
+        Tip radius [m] for the onsets' tip speeds (default: a :class:`RotorModel`'s).
+
+    Returns
+    -------
+    CampbellResult
+    """
+    if model.parameter != "Omega":
+        raise ValueError(
+            f"campbell needs a model swept over the rotor speed (parameter 'Omega'), "
+            f"got {model.label!r} with parameter {model.parameter!r}"
+        )
+    Om = np.atleast_1d(np.asarray(check_real("rotor_speeds", rotor_speeds), dtype=float))
+    if Om.ndim != 1 or Om.size < 2 or not np.all(np.isfinite(Om)) or np.any(Om < 0):
+        raise ValueError(
+            f"rotor_speeds must be >= 2 finite values >= 0 rad/s, got {rotor_speeds!r}"
+        )
+    if np.any(np.diff(Om) <= 0):
+        raise ValueError(f"rotor_speeds must be strictly increasing, got {rotor_speeds!r}")
+    nq = len(model.dof_names)
+    n = nq if n_modes is None else check_int("n_modes", n_modes, minimum=1)
+    if n > nq:
+        raise ValueError(f"n_modes={n} exceeds the model's {nq} structural coordinates")
+    per_rev = tuple(check_int("per_rev", p, minimum=1) for p in per_rev)
+    E, A, _ = model.descriptor(Om)
+    lam, X = np.linalg.eig(np.linalg.solve(E, A))  # the batched LAPACK floor
+    Y, lam = _weighted_vectors(model, Om, X, lam)
+    k = Om.size
+    # candidates: the oscillatory (Im λ >= 0) roots; the first speed picks the n most
+    # structural ones (largest share of the displacement coordinates) and names them
+    cand = [np.flatnonzero(lam[i].imag >= -1e-12 * np.abs(lam[i])) for i in range(k)]
+    share = np.linalg.norm(Y[0][:, cand[0]], axis=0) / np.linalg.norm(
+        (X[0] * model.state_scale(Om[:1])[0][:, None])[:, cand[0]], axis=0
+    )
+    part = np.abs(Y[0][:, cand[0]]) ** 2
+    part = part / part.sum(axis=0, keepdims=True)
+    cost = -(part * share[None, :])  # dof i × candidate
+    rows, cols = linear_sum_assignment(cost[:n] if n < nq else cost)
+    picked = cand[0][cols]
+    names = [model.dof_names[r] for r in rows]
+    order = np.argsort(np.abs(lam[0][picked]))
+    picked, names = picked[order], [names[i] for i in order]
+    idx = np.empty((k, n), dtype=int)
+    idx[0] = picked
+    macs = np.ones((max(k - 1, 0), n))
+    for i in range(1, k):
+        prev = Y[i - 1][:, idx[i - 1]]
+        cur = Y[i][:, cand[i]]
+        M = _mac(prev, cur)
+        r, c = linear_sum_assignment(-M)
+        idx[i, r] = cand[i][c]
+        macs[i - 1, r] = M[r, c]
+    ev = np.take_along_axis(lam, idx, axis=1)
+    freqs = ev.imag
+    zeta = -ev.real / np.where(np.abs(ev) > 0, np.abs(ev), 1.0)
+    own = isinstance(model, RotorModel)
+    rated = rated_speed if rated_speed is not None or not own else model.rated_speed
+    tip = model.tip_radius if own else tip_radius
+    return CampbellResult(
+        label=model.label,
+        rotor_speed=Om,
+        frequencies=freqs,
+        damping_ratio=zeta,
+        names=names,
+        eigenvalues=ev,
+        per_rev=per_rev,
+        rated_speed=rated,
+        tip_radius=tip,
+        onsets=_onsets(Om, zeta, freqs, names, rated, tip),
+        min_mac=macs,
+    )

@@ -1,0 +1,223 @@
+"""A rotating blade as a model of the package's contract, swept over the rotor speed Ω.
+
+The blade's beam (:mod:`aeroservo.model.beam`) is reduced to its lowest non-rotating modes
+``Φ`` (computed once); at rotor speed Ω the modal equations are (docs/rotor.md eq. (R8))::
+
+    q̈ + C q̇ + (diag(ω₀²) + Ω² Φᵀ K2 Φ) q = Φᵀ f,     C = diag(2 ζ ω₀)
+
+exact in Ω (a polynomial of degree 2, like the section's Laurent polynomial in U0). The
+modal damping ratio ζ is the structural damping (for example 0.477465 % of the NREL 5-MW
+blade). The aerodynamic strips at ``W = Ω r`` are not part of this model yet
+(docs/rotor.md §4): this is the blade in vacuum, the structural Campbell diagram.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from .._checks import check_int, check_nonnegative, check_real, check_scalar
+from .beam import BeamTable, beam_modes
+from .interface import ModelBase
+
+__all__ = ["RotorModel"]
+
+
+def _as_rotor_speeds(Omega):
+    """Rotor speeds as a 1-D float array; raise unless finite and >= 0 rad/s."""
+    Om = np.atleast_1d(np.asarray(check_real("rotor speeds Omega", Omega), dtype=float))
+    if Om.ndim != 1 or not np.all(np.isfinite(Om)) or np.any(Om < 0):
+        raise ValueError(f"rotor speeds Omega must be finite and >= 0 rad/s, got {Omega!r}")
+    return Om
+
+
+@dataclass(frozen=True)
+class RotorModel(ModelBase):
+    """An isolated blade on a rigid hub, rotating at Ω, in modal coordinates (docs/rotor.md §4).
+
+    Parameters
+    ----------
+    table : BeamTable
+        The blade's spanwise properties (``hub_radius`` sets the radius of the root).
+    n_modes : int
+        Non-rotating modes kept in the reduction (>= 1).
+    n_elements : int
+        Finite elements of the beam.
+    pitch : float
+        Blade pitch [rad].
+    edgewise : bool or None
+        Edge bending included; ``None``: when the table has ``EI_edge``.
+    damping : float or array_like
+        Modal structural damping ratio [-] of each kept mode (>= 0).
+    rated_speed : float or None
+        Rated rotor speed [rad/s], for the ratios of a Campbell diagram.
+    name : str
+    """
+
+    table: BeamTable
+    n_modes: int = 6
+    n_elements: int = 40
+    pitch: float = 0.0
+    edgewise: bool | None = None
+    damping: float | np.ndarray = 0.0
+    rated_speed: float | None = None
+    name: str = ""
+
+    parameter = "Omega"
+    parameter_unit = "rad/s"
+
+    def __post_init__(self):
+        if not isinstance(self.table, BeamTable):
+            raise TypeError(f"table must be a BeamTable, got {type(self.table).__name__}")
+        object.__setattr__(self, "n_modes", check_int("n_modes", self.n_modes, minimum=1))
+        object.__setattr__(self, "n_elements", check_int("n_elements", self.n_elements, minimum=1))
+        object.__setattr__(self, "pitch", float(check_scalar("pitch", self.pitch)))
+        if self.edgewise is None:
+            object.__setattr__(self, "edgewise", self.table.EI_edge is not None)
+        if not isinstance(self.edgewise, (bool, np.bool_)):
+            raise TypeError(f"edgewise must be True, False or None, got {self.edgewise!r}")
+        z = np.broadcast_to(
+            np.asarray(check_real("damping", self.damping), dtype=float), (self.n_modes,)
+        )
+        check_nonnegative("damping", z)
+        object.__setattr__(self, "damping", z.copy())
+        if self.rated_speed is not None:
+            v = float(check_scalar("rated_speed", self.rated_speed))
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(
+                    f"rated_speed must be finite and > 0 rad/s, got {self.rated_speed!r}"
+                )
+            object.__setattr__(self, "rated_speed", v)
+
+    # ------------------------------------------------------------------ modes
+    @cached_property
+    def modes(self):
+        """The non-rotating :class:`~aeroservo.model.beam.BeamModes` of the reduction."""
+        return beam_modes(
+            self.table,
+            n_elements=self.n_elements,
+            n_modes=self.n_modes,
+            pitch=self.pitch,
+            edgewise=bool(self.edgewise),
+        )
+
+    @cached_property
+    def _reduced(self):
+        V, mats = self.modes.vectors, self.modes.matrices
+        K2 = V.T @ mats.K2 @ V
+        G = V.T @ mats.G @ V
+        tip = np.zeros(mats.M.shape[0])
+        tip[mats.field_rows("w")[-1]] = 1.0
+        return 0.5 * (K2 + K2.T), G, V.T @ tip
+
+    def modal_matrices(self, Omega):
+        """``(M, C, K)`` of the modal coordinates at rotor speeds Ω (docs/rotor.md (R8)).
+
+        Parameters
+        ----------
+        Omega : float or array_like
+            Rotor speeds [rad/s] (>= 0).
+
+        Returns
+        -------
+        M, C, K : ndarray, shape (k, n_modes, n_modes)
+        """
+        Om = _as_rotor_speeds(Omega)
+        n = self.n_modes
+        w0 = self.modes.frequencies
+        K2, G, _ = self._reduced
+        M = np.broadcast_to(np.eye(n), (Om.size, n, n)).copy()
+        C = np.diag(2 * self.damping * np.abs(w0))[None] + Om[:, None, None] * G[None]
+        K = np.diag(w0**2)[None] + Om[:, None, None] ** 2 * K2[None]
+        return M, C, K
+
+    # ------------------------------------------------------------------ contract
+    @property
+    def label(self) -> str:
+        """The model's name (default ``'blade, N modes'``)."""
+        return self.name or f"blade, {self.n_modes} modes"
+
+    @property
+    def dof_names(self) -> tuple:
+        """The kept modes' names (``'1st flap'``, ...)."""
+        return tuple(self.modes.names)
+
+    @property
+    def state_names(self) -> list:
+        """Modal velocities then modal displacements."""
+        return [f"d/dt {n}" for n in self.dof_names] + list(self.dof_names)
+
+    @property
+    def state_groups(self) -> list:
+        """``'flap 1'``, ``'edge 1'``, ``'torsion 1'``, ... per state."""
+        g = []
+        for n in self.dof_names:
+            order, kind = n.split()
+            g.append(f"{kind} {''.join(c for c in order if c.isdigit())}")
+        return g + g
+
+    @property
+    def input_names(self) -> tuple:
+        """One input: a flapwise force at the tip [N]."""
+        return ("F_tip",)
+
+    def descriptor(self, U):
+        """``E ẋ = A x + B u`` at rotor speeds Ω = ``U`` (docs/rotor.md (R8)).
+
+        Parameters
+        ----------
+        U : float or array_like, shape (k,)
+            Rotor speeds Ω [rad/s] (>= 0: the still blade is allowed).
+
+        Returns
+        -------
+        E, A : ndarray, shape (k, 2n, 2n)
+        B : ndarray, shape (k, 2n, 1)
+        """
+        M, C, K = self.modal_matrices(U)
+        k, n = M.shape[:2]
+        E = np.broadcast_to(np.eye(2 * n), (k, 2 * n, 2 * n)).copy()
+        E[:, :n, :n] = M
+        A = np.zeros((k, 2 * n, 2 * n))
+        A[:, :n, :n] = -C
+        A[:, :n, n:] = -K
+        A[:, n:, :n] = np.eye(n)
+        B = np.zeros((k, 2 * n, 1))
+        B[:, :n, 0] = self._reduced[2]
+        return E, A, B
+
+    def state_scale(self, U):
+        """Velocities weighted by ``1/ω₀``, displacements by 1 (mode tracking).
+
+        Parameters
+        ----------
+        U : float or array_like, shape (k,)
+            Rotor speeds Ω [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (k, 2n)
+        """
+        Om = _as_rotor_speeds(U)
+        w0 = np.abs(self.modes.frequencies)
+        row = np.concatenate([1.0 / w0, np.ones_like(w0)])
+        return np.broadcast_to(row, (Om.size, row.size)).copy()
+
+    def replace(self, **changes) -> RotorModel:
+        """A new model with ``changes`` applied (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields of the dataclass.
+        """
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def tip_radius(self) -> float:
+        """Distance of the tip from the rotation axis [m]."""
+        return float(self.table.radius[-1])
