@@ -120,3 +120,19 @@ def test_goland_convergence_study():
     assert abs(flutter(8, "gauss") / ref - 1) < 1e-6
     err = [abs(flutter(n, "midpoint") - ref) for n in (4, 8, 16)]
     assert 3.0 < err[0] / err[1] < 5.0 and 3.0 < err[1] / err[2] < 5.0
+
+
+def test_beam_elements_against_closed_form_basis():
+    # Second structural formulation: the beam finite elements (Hermite bending, linear
+    # torsion, 20 and 40 elements, O(h²)) against the closed-form Rayleigh-Ritz basis; the
+    # Richardson extrapolation of the two element counts meets the Ritz flutter point.
+    ritz = stability(
+        WingModel(GOLAND, uniform_modes(GOLAND, 4, 3), indicial=JONES, n_strips=8), (100, 200), 20
+    )
+    U = []
+    for ne in (20, 40):
+        w = WingModel.from_beam(GOLAND, n_modes=6, n_elements=ne, indicial=JONES, n_strips=8)
+        U.append(stability(w, (100, 200), 20).flutter_speed)
+    assert w.state_groups[:2] == ["bending 1", "torsion 1"]
+    assert U[1] == pytest.approx(ritz.flutter_speed, rel=2e-4)
+    assert (4 * U[1] - U[0]) / 3 == pytest.approx(ritz.flutter_speed, rel=3e-5)

@@ -135,6 +135,27 @@ class SpanTable:
             GJ=GJ,
         )
 
+    @classmethod
+    def from_beam_table(cls, table) -> SpanTable:
+        """The wing's table from a :class:`~aeroservo.model.beam.BeamTable` (root at 0).
+
+        Parameters
+        ----------
+        table : BeamTable
+        """
+        r = np.asarray(table.r, dtype=float)
+        return cls(
+            r - r[0],
+            table.chord,
+            table.x_ea,
+            table.x_cg,
+            table.mass,
+            table.I_ea,
+            table.EI_flap,
+            table.GJ,
+            table.twist,
+        )
+
     def is_uniform(self) -> bool:
         """Whether every column is the same at every station."""
         cols = ("chord", "x_ea", "x_cg", "mass", "I_ea", "EI_flap", "GJ")
@@ -159,8 +180,9 @@ class ModalBasis:
         Generalized damping (default zero).
     names : tuple of str
         One per mode, e.g. ``'bending 1'``, ``'torsion 1'`` (the state groups).
-
-    Shapes between the nodes are cubic splines (:meth:`at`).
+    shape_at : callable, optional
+        ``shape_at(r) -> (w, theta)`` evaluating the shapes anywhere (the beam elements'
+        own interpolation); default cubic splines through the nodes (:meth:`at`).
     """
 
     r: np.ndarray
@@ -170,6 +192,7 @@ class ModalBasis:
     stiffness: np.ndarray
     damping: np.ndarray | None = None
     names: tuple = ()
+    shape_at: object = field(default=None, compare=False, repr=False)
     _splines: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -217,10 +240,47 @@ class ModalBasis:
         r = np.atleast_1d(np.asarray(r, dtype=float))
         if np.any(r < self.r[0] - 1e-12) or np.any(r > self.r[-1] + 1e-12):
             raise ValueError(f"stations {r.tolist()} must lie within the nodes' span")
+        if self.shape_at is not None:
+            w, th = self.shape_at(r)
+            return np.asarray(w, dtype=float), np.asarray(th, dtype=float)
         if not self._splines:
             self._splines["w"] = CubicSpline(self.r, self.w, axis=0)
             self._splines["theta"] = CubicSpline(self.r, self.theta, axis=0)
         return self._splines["w"](r), self._splines["theta"](r)
+
+    @classmethod
+    def from_beam_modes(cls, modes) -> ModalBasis:
+        """The modes of the beam finite elements (:func:`aeroservo.model.beam.beam_modes`):
+        mass-normalised, ``K = diag(ω²)``, shapes by the elements' interpolation; names
+        ``'bending n'`` (flap), ``'torsion n'``, ``'edge n'``.
+
+        Parameters
+        ----------
+        modes : BeamModes
+        """
+        kinds = {"flap": "bending", "torsion": "torsion", "edge": "edge"}
+        count, names = {}, []
+        for nm in modes.names:
+            kind = next((v for k, v in kinds.items() if k in nm), "mode")
+            count[kind] = count.get(kind, 0) + 1
+            names.append(f"{kind} {count[kind]}")
+        r0 = float(modes.r[0])
+
+        def shape_at(r):
+            s = modes.at(np.asarray(r, dtype=float) + r0)
+            return s["w"], s["theta"]
+
+        n = len(modes.names)
+        return cls(
+            modes.r - r0,
+            modes.shapes["w"],
+            modes.shapes["theta"],
+            np.eye(n),
+            np.diag(np.asarray(modes.frequencies, dtype=float) ** 2),
+            None,
+            tuple(names),
+            shape_at,
+        )
 
     def frequencies(self) -> np.ndarray:
         """Natural frequencies of the basis [rad/s], ascending (``K v = ω² M v``)."""
@@ -237,6 +297,14 @@ class ModalBasis:
             The mode numbers kept, in order.
         """
         i = np.asarray(index, dtype=int)
+        at = None
+        if self.shape_at is not None:
+            f = self.shape_at
+
+            def at(r):
+                w, th = f(r)
+                return np.asarray(w)[:, i], np.asarray(th)[:, i]
+
         return ModalBasis(
             self.r,
             self.w[:, i],
@@ -245,6 +313,7 @@ class ModalBasis:
             self.stiffness[np.ix_(i, i)],
             self.damping[np.ix_(i, i)],
             tuple(self.names[j] for j in i),
+            at,
         )
 
 

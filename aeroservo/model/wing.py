@@ -22,7 +22,9 @@ from scipy.special import kv
 from .._checks import as_speeds, check_int, check_positive, check_scalar
 from .aerodynamics import RISO_B1_18, IndicialSet
 from .controllers import Controller, lag_rate
-from .descriptor import Basis, LaurentPencil, Model
+from .descriptor import Basis, Model
+from .interface import ModelBase
+from .pencil import LaurentPencil
 from .section import Section
 from .strips import STRIP_RULES, FlapSegment, ModalBasis, SpanTable, strip_layout
 from .structure import structural_matrices
@@ -95,13 +97,14 @@ def _dof_name(name):
 
 
 @dataclass(frozen=True)
-class WingModel:
+class WingModel(ModelBase):
     """A straight cantilever wing in strip theory, ``E(U0) ẋ = A(U0) x + B(U0) u`` (docs/wing.md).
 
     Parameters
     ----------
-    table : SpanTable
-        Spanwise chord, elastic axis, centre of gravity, mass and inertia.
+    table : SpanTable or BeamTable
+        Spanwise chord, elastic axis, centre of gravity, mass and inertia (a
+        :class:`~aeroservo.model.beam.BeamTable` is converted).
     modes : ModalBasis
         The structural modes (given directly, or :func:`~aeroservo.model.strips.uniform_modes`).
     rho : float
@@ -130,10 +133,11 @@ class WingModel:
     acceleration_terms: bool = True
     name: str = ""
 
-    parameter = "U"
-    parameter_unit = "m/s"
-
     def __post_init__(self):
+        from .beam import BeamTable
+
+        if isinstance(self.table, BeamTable):
+            object.__setattr__(self, "table", SpanTable.from_beam_table(self.table))
         if not isinstance(self.table, SpanTable):
             raise TypeError(f"table must be a SpanTable, got {type(self.table).__name__}")
         if not isinstance(self.modes, ModalBasis):
@@ -284,6 +288,30 @@ class WingModel:
         if not self.controllers:
             return "wing"
         return "wing + " + " + ".join(c.label for c in self.controllers)
+
+    @classmethod
+    def from_beam(cls, table, n_modes=6, n_elements=40, **kwargs) -> WingModel:
+        """A wing whose modes are the beam finite elements' (docs/rotor.md §1-§3).
+
+        Parameters
+        ----------
+        table : BeamTable or SpanTable
+        n_modes : int
+            Modes kept (lowest first).
+        n_elements : int
+            Beam elements.
+        **kwargs
+            The other fields of :class:`WingModel`.
+        """
+        from .beam import BeamTable, beam_modes
+
+        if isinstance(table, SpanTable):
+            table = BeamTable(
+                table.r, table.chord, table.twist, table.mass, table.I_ea,
+                table.EI_flap, table.GJ, table.x_ea, table.x_cg,
+            )  # fmt: skip
+        bm = beam_modes(table, n_elements=n_elements, n_modes=n_modes)
+        return cls(table, ModalBasis.from_beam_modes(bm), **kwargs)
 
     def replace(self, **changes) -> WingModel:
         """A copy with some fields changed (validated again)."""
