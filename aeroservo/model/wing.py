@@ -29,7 +29,7 @@ from .section import Section
 from .strips import STRIP_RULES, FlapSegment, ModalBasis, SpanTable, strip_layout
 from .structure import structural_matrices
 
-__all__ = ["WingModel", "SpanController", "theodorsen_p"]
+__all__ = ["WingModel", "SpanController", "theodorsen_p", "local_section"]
 
 
 def theodorsen_p(p):
@@ -90,6 +90,29 @@ class SpanController:
         from dataclasses import replace
 
         return replace(self, controller=self.controller.scaled(k))
+
+
+def local_section(table, r, rho):
+    """The section of ``table`` at span station ``r`` in air of density ``rho``.
+
+    Half chord, elastic axis ``ε_ea = 2 x_ea - 1``, centre of gravity, mass and
+    ``I_cg = I_ea - m d²`` (docs/wing.md (W.1)); the section's own springs are not used by
+    the wing (its structure is the modal basis) and are set to 1 rad/s.
+
+    Parameters
+    ----------
+    table : SpanTable
+    r : float
+        Span station [m].
+    rho : float
+        Air density [kg/m³].
+    """
+    t = {k: float(v[0]) for k, v in table.at(r).items()}
+    b = 0.5 * t["chord"]
+    eps_ea, eps_cg = 2 * t["x_ea"] - 1, 2 * t["x_cg"] - 1
+    d = b * (eps_cg - eps_ea)
+    I_cg = max(t["I_ea"] - t["mass"] * d * d, 0.0)
+    return Section(b, eps_ea, eps_cg, t["mass"], I_cg, 1.0, 1.0, rho=rho)
 
 
 def _dof_name(name):
@@ -328,12 +351,7 @@ class WingModel(ModelBase):
         r : float
             Span station [m].
         """
-        t = {k: float(v[0]) for k, v in self.table.at(r).items()}
-        b = 0.5 * t["chord"]
-        eps_ea, eps_cg = 2 * t["x_ea"] - 1, 2 * t["x_cg"] - 1
-        d = b * (eps_cg - eps_ea)
-        I_cg = max(t["I_ea"] - t["mass"] * d * d, 0.0)
-        return Section(b, eps_ea, eps_cg, t["mass"], I_cg, 1.0, 1.0, rho=self.rho)
+        return local_section(self.table, r, self.rho)
 
     def _section_model(self, s, segment):
         flap = None if segment < 0 else self.flaps[segment].flap
@@ -580,8 +598,7 @@ class WingModel(ModelBase):
     def pencil(self) -> LaurentPencil:
         """The descriptor as a Laurent polynomial in ``U0`` (docs/theory.md (T.80)), fitted at
         five speeds ``U_ref 4^j``, ``U_ref = b_root ω_max`` of the modal basis."""
-        U_ref = 0.5 * float(self.table.chord[0]) * float(self.modes.frequencies().max())
-        return LaurentPencil.fit(self.descriptor, U_ref * 4.0 ** np.arange(-2, 3))
+        return LaurentPencil.fit(self.descriptor, self._U_ref * 4.0 ** np.arange(-2, 3))
 
     def state_scale(self, U):
         """Weights for MAC tracking, shape (k, n): modal coordinates times the largest tip-ward
@@ -613,17 +630,38 @@ class WingModel(ModelBase):
 
     def divergence_speed(self) -> float | None:
         """Static divergence speed [m/s]: the lowest ``U0`` where ``det D(0; U0) = 0``
-        (docs/wing.md (W.16)), from the generalized eigenproblem ``K_s q = U0² K_a q``."""
+        (docs/wing.md (W.16)).  Without controllers ``D(0; U0) = K_s - U0² K_a`` and the
+        speeds are the generalized eigenvalues of ``K_s q = U0² K_a q``; with controllers
+        ``det D(0; U0)`` is scanned over ``U0 = 10⁻² .. 10² U_ref`` (geometric, 400 speeds)
+        and its first sign change refined by Brent's method."""
         from scipy.linalg import eig
+        from scipy.optimize import brentq
 
-        K = self.frequency_matrix(1.0, 0.0).real  # K_s - 1² K_a
         K0 = self.structure[2]
-        Ka = K0 - K
-        lam = eig(Ka, K0, right=False)
-        lam = lam[np.isfinite(lam) & (np.abs(lam.imag) < 1e-9 * np.abs(lam)) & (lam.real > 0)]
-        if lam.size == 0:
+        if not self.controllers:
+            Ka = K0 - self.frequency_matrix(1.0, 0.0).real  # D(0; 1) = K_s - K_a
+            lam = eig(Ka, K0, right=False)
+            ok = np.isfinite(lam) & (np.abs(lam.imag) <= 1e-9 * np.abs(lam)) & (lam.real > 0)
+            return float(1.0 / math.sqrt(lam[ok].real.max())) if ok.any() else None
+        scale = np.abs(np.diag(K0)).prod() ** (1.0 / K0.shape[0])
+
+        def f(U):
+            sign, logdet = np.linalg.slogdet(self.frequency_matrix(U, 0.0).real / scale)
+            return sign * math.exp(min(logdet, 700.0))
+
+        U_ref = self._U_ref
+        grid = U_ref * np.geomspace(1e-2, 1e2, 400)
+        vals = np.array([f(U) for U in grid])
+        hit = np.nonzero(np.sign(vals[1:]) != np.sign(vals[:-1]))[0]
+        if hit.size == 0:
             return None
-        return float(1.0 / math.sqrt(lam.real.max()))
+        i = int(hit[0])
+        return float(brentq(f, grid[i], grid[i + 1], xtol=1e-12 * grid[i]))
+
+    @cached_property
+    def _U_ref(self):
+        """``b_root ω_max`` of the modal basis [m/s]: the scale of the speeds."""
+        return 0.5 * float(self.table.chord[0]) * float(self.modes.frequencies().max())
 
     def reversal_speed(self) -> float | None:
         return None

@@ -1,0 +1,324 @@
+"""Wing case files: a straight cantilever wing, its modes, strips, flap segments and span
+controllers in TOML (docs/wing.md §7), with the section file's conventions: units in the key
+names, chordwise positions of the controllers in half chords, one-line errors naming the
+file, line, table, key, value and what is allowed.
+
+The spanwise table is uniform (scalar keys in ``[wing]``), inline (``[wing.table]`` with one
+array per column) or a CSV file beside the case file (``table = "name.csv"``, a header row
+with the column names).  Columns: ``r_m, chord_m, x_ea, x_cg, mass_kg_m, I_ea_kg_m,
+EI_flap_N_m2, GJ_N_m2`` (``x_ea, x_cg``: fractions of the chord from the leading edge).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SectionFileError
+from ..model.strips import STRIP_RULES, FlapSegment, SpanTable, uniform_modes
+from ..model.wing import SpanController, WingModel, local_section
+from ._flaps import _read_flap_terms
+from ._source import NONNEG, POS, Src, Table, file_name, wrap
+from .reader import _read_aero, _read_controller
+
+__all__ = ["WingCase", "load_wing", "loads_wing", "wing_examples", "wing_example_path"]
+
+COLUMNS = (
+    ("r_m", "r"),
+    ("chord_m", "chord"),
+    ("x_ea", "x_ea"),
+    ("x_cg", "x_cg"),
+    ("mass_kg_m", "mass"),
+    ("I_ea_kg_m", "I_ea"),
+    ("EI_flap_N_m2", "EI_flap"),
+    ("GJ_N_m2", "GJ"),
+)
+TABLES = ("wing", "modes", "strips", "aerodynamics", "segment", "span_controller", "sweep")
+MODE_METHODS = ("closed_form", "beam")
+
+
+@dataclass(frozen=True)
+class WingCase:
+    """A wing model and the speeds to analyse it over, as read from a wing file.
+
+    Attributes
+    ----------
+    model : WingModel
+    U_range : (float, float) or None
+        ``[sweep]`` speeds [m/s].
+    n : int
+        Speeds of the sweep grid.
+    source : str
+        The file it was read from.
+    """
+
+    model: WingModel
+    U_range: tuple | None = None
+    n: int = 60
+    source: str = field(default="", compare=False)
+
+
+def _data_dir():
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data", "wing")
+
+
+def wing_examples() -> tuple:
+    """Names of the shipped example wing files (``aeroservo/data/wing``)."""
+    return tuple(sorted(f[:-5] for f in os.listdir(_data_dir()) if f.endswith(".toml")))
+
+
+def wing_example_path(name) -> str:
+    """Path of a shipped example wing file.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`wing_examples`.
+    """
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a string, got {type(name).__name__}")
+    stem = name[:-5] if name.endswith(".toml") else name
+    if stem not in wing_examples():
+        raise ValueError(f"wing example {name!r} unknown; choose one of {wing_examples()}")
+    return os.path.join(_data_dir(), stem + ".toml")
+
+
+def _read_csv(t, key, base):
+    """The columns of the CSV file ``t[key]`` (relative to ``base``)."""
+    name = t.string(key)
+    path = os.path.join(base, name)
+    if not os.path.isfile(path):
+        raise t.err(key, f"no such file beside the case file ({path})")
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    header = [h.strip() for h in rows[0]] if rows else []
+    want = [c for c, _ in COLUMNS]
+    missing = [c for c in want if c not in header]
+    if missing:
+        raise SectionFileError(
+            f"{path}:1: header: missing column(s) {', '.join(missing)}; columns: {', '.join(want)}",
+            path=path,
+            line=1,
+        )
+    cols = {c: [] for c in want}
+    for i, row in enumerate(rows[1:], 2):
+        for c in want:
+            cell = row[header.index(c)].strip() if header.index(c) < len(row) else ""
+            try:
+                v = float(cell)
+            except ValueError:
+                raise SectionFileError(
+                    f"{path}:{i}: column {c} = {cell!r}: must be a number", path=path, line=i
+                ) from None
+            if not math.isfinite(v):
+                raise SectionFileError(f"{path}:{i}: column {c} must be finite", path=path, line=i)
+            cols[c].append(v)
+    return cols
+
+
+def _read_table(t, base):
+    """The wing's :class:`SpanTable` from ``[wing]``: uniform, inline or CSV."""
+    csv_file = t.has("table") and isinstance(t.data["table"], str)
+    inline = None if csv_file else t.sub("table")
+    keys = [c for c, _ in COLUMNS if c != "r_m"]
+    if csv_file:
+        cols = _read_csv(t, "table", base)
+        where = t
+    elif inline is not None:
+        cols = {c: inline.numbers(c, what="an array, one value per station") for c, _ in COLUMNS}
+        inline.finish()
+        where = inline
+    else:
+        L = t.number("length_m", required=True, check=POS, what="semi-span [m]")
+        vals = {c: t.number(c, required=True, what=c) for c in keys}
+        kw = {f: vals[c] for c, f in COLUMNS[1:]}
+        km = {f: c for c, f in COLUMNS}
+        return wrap(t, km | {"length": "length_m"}, SpanTable.uniform, L, **kw)
+    n = len(cols["r_m"])
+    for c, _ in COLUMNS:
+        if len(cols[c]) != n:
+            raise where.err(c, f"must hold {n} values, one per station (as r_m)")
+    km = {f: c for c, f in COLUMNS}
+    return wrap(where, km, SpanTable, **{f: np.array(cols[c]) for c, f in COLUMNS})
+
+
+def _read_modes(t, table):
+    if t is None:
+        t = Table(Src("", ""), "modes", {})
+    method = t.string("method", "closed_form", choices=MODE_METHODS)
+    if method == "closed_form":
+        nb = t.integer("n_bending", 4, minimum=0)
+        nt = t.integer("n_torsion", 3, minimum=0)
+        t.finish(("method", "n_bending", "n_torsion"), 'method = "closed_form"')
+        if not table.is_uniform():
+            raise t.err(
+                "method",
+                'the closed-form modes need a uniform wing; use method = "beam"',
+                has_value=t.has("method"),
+            )
+        return wrap(
+            t, {"n_bending": "n_bending", "n_torsion": "n_torsion"}, uniform_modes, table, nb, nt
+        )
+    from ..model.beam import BeamTable, beam_modes
+    from ..model.strips import ModalBasis
+
+    n_modes = t.integer("n_modes", 6, minimum=1)
+    n_el = t.integer("n_elements", 40, minimum=1)
+    t.finish(("method", "n_modes", "n_elements"), 'method = "beam"')
+    bt = BeamTable(
+        table.r, table.chord, table.twist, table.mass, table.I_ea,
+        table.EI_flap, table.GJ, table.x_ea, table.x_cg,
+    )  # fmt: skip
+    return ModalBasis.from_beam_modes(beam_modes(bt, n_elements=n_el, n_modes=n_modes))
+
+
+def _read_segments(src, data, table, rho):
+    if "segment" not in data:
+        return ()
+    v = data["segment"]
+    if not isinstance(v, list):
+        v = [v]
+    out = []
+    for k, d in enumerate(v):
+        t = Table(src, f"segment[{k}]", d)
+        r0 = t.number("r_start_m", required=True, check=NONNEG, what="span start [m]")
+        r1 = t.number("r_end_m", required=True, check=POS, what="span end [m]")
+        th = t.number("t_half_s", 0.0, check=NONNEG, what="actuator half time [s]")
+        name = t.string("name", "")
+        if not r1 > r0:
+            raise t.err("r_end_m", f"must exceed r_start_m = {r0:g}")
+        if r1 > table.length * (1 + 1e-12):
+            raise t.err("r_end_m", f"lies beyond the tip (semi-span {table.length:g} m)")
+        sec = local_section(table, 0.5 * (r0 + r1), rho)
+        flap, _ = _read_flap_terms(t, sec, None)
+        out.append(FlapSegment(r0, r1, flap, th, name))
+    return tuple(out)
+
+
+def _read_span_controllers(src, data, segments, length):
+    if "span_controller" not in data:
+        return ()
+    v = data["span_controller"]
+    if not isinstance(v, list):
+        v = [v]
+    out = []
+    for k, d in enumerate(v):
+        t = Table(src, f"span_controller[{k}]", d)
+        r = t.number("r_m", required=True, check=NONNEG, what="sensor span station [m]")
+        if r > length * (1 + 1e-12):
+            raise t.err("r_m", f"lies beyond the tip (semi-span {length:g} m)")
+        if not segments:
+            raise t.err("type", "a span controller needs a [[segment]] flap", has_value=False)
+        seg = t.integer("segment", 0, minimum=0)
+        if seg >= len(segments):
+            raise t.err("segment", f"must index one of the {len(segments)} [[segment]] tables")
+        g = segments[seg].flap
+        modes = g.modes if hasattr(g, "modes") else (g,)
+        ctrl = _read_controller(t, modes)
+        if ctrl is None:
+            continue
+        out.append(SpanController(ctrl, r, seg))
+    return tuple(out)
+
+
+def _read_sweep(src, data):
+    if "sweep" not in data:
+        return None, 60
+    sw = Table(src, "sweep", data["sweep"])
+    lo = sw.number("U_min_m_s", None, check=POS, what="lowest speed [m/s]")
+    hi = sw.number("U_max_m_s", None, check=POS, what="highest speed [m/s]")
+    n = sw.integer("n", 60, minimum=3)
+    sw.finish()
+    if (lo is None) != (hi is None):
+        raise sw.err("U_min_m_s", "give both U_min_m_s and U_max_m_s (or neither)", has_value=False)
+    if lo is not None and not hi > lo:
+        raise sw.err("U_max_m_s", f"must be > U_min_m_s = {lo:g}")
+    return (None if lo is None else (lo, hi)), n
+
+
+def loads_wing(text, path="<string>") -> WingCase:
+    """A :class:`WingCase` from the text of a wing file (see :func:`load_wing`).
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    path : str
+        File name used in error messages (and the folder of a CSV table).
+    """
+    import tomllib
+
+    if not isinstance(text, str):
+        raise TypeError(f"text must be a str (the TOML text), got {type(text).__name__}")
+    path = file_name("path", path)
+    src = Src(str(path), text)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        m = re.search(r"line (\d+)", str(exc))
+        where = f"{path}:{m.group(1)}" if m else str(path)
+        raise SectionFileError(f"{where}: not valid TOML: {exc}", path=str(path)) from None
+    for k, v in data.items():
+        if isinstance(v, (dict, list)) and k not in TABLES:
+            raise src.error(k, None, f"unknown table; allowed: {', '.join(TABLES)}")
+        if not isinstance(v, (dict, list)) and k != "name":
+            raise src.error("", k, "unknown key; allowed at the top level: name", v)
+    if "wing" not in data:
+        raise src.error("wing", None, "missing: the [wing] table (span, chord, mass, ...)")
+    name = data.get("name", "")
+    if not isinstance(name, str):
+        raise src.error("", "name", "must be a string", name)
+    wt = Table(src, "wing", data["wing"])
+    rho = wt.number("rho_kg_m3", 1.225, check=POS, what="air density [kg/m³]")
+    table = _read_table(wt, os.path.dirname(os.path.abspath(path)))
+    wt.finish()
+    modes = _read_modes(Table(src, "modes", data["modes"]) if "modes" in data else None, table)
+    st = Table(src, "strips", data.get("strips", {}))
+    n_strips = st.integer("n", 10, minimum=1)
+    rule = st.string("rule", "gauss", choices=STRIP_RULES)
+    st.finish()
+    at = Table(src, "aerodynamics", data["aerodynamics"]) if "aerodynamics" in data else None
+    ind, acc = _read_aero(at)
+    segments = _read_segments(src, data, table, rho)
+    ctrls = _read_span_controllers(src, data, segments, table.length)
+    U_range, n = _read_sweep(src, data)
+    top = Table(src, "", {k: v for k, v in data.items() if not isinstance(v, (dict, list))})
+    model = wrap(
+        top,
+        {},
+        WingModel,
+        table,
+        modes,
+        rho=rho,
+        indicial=ind,
+        flaps=segments,
+        controllers=ctrls,
+        n_strips=n_strips,
+        rule=rule,
+        acceleration_terms=acc,
+        name=name,
+    )
+    return WingCase(model, U_range, n, source=str(path))
+
+
+def load_wing(path) -> WingCase:
+    """Read a wing file (TOML) into a :class:`WingCase`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The wing file; a CSV table it names is read from the same folder.
+
+    Raises
+    ------
+    SectionFileError
+        (a ``ValueError``) naming the file, line, table, key, value and what is allowed.
+    """
+    path = file_name("path", path)
+    with open(path, encoding="utf-8") as fh:
+        return loads_wing(fh.read(), path)
