@@ -1,4 +1,4 @@
-"""Wing case files (docs/wing.md §7): the shipped examples, the three table forms, errors.
+"""Wing case files (docs/wing.md §9): the shipped examples, the three table forms, errors.
 
 Independent sources: the models built directly in Python (the files must give the same
 matrices), the published Goland values, and the sweep's own divergence crossing for the

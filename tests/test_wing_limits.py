@@ -1,4 +1,4 @@
-"""The wing's two-dimensional limits (docs/wing.md §5).
+"""The wing's two-dimensional limits (docs/wing.md §6).
 
 Independent formulation: the section :class:`~aeroservo.model.descriptor.Model` built in the
 test from the modal integrals, against the wing's strip assembly.

@@ -1,5 +1,5 @@
 """Wing case files: a straight cantilever wing, its modes, strips, flap segments and span
-controllers in TOML (docs/wing.md §7), with the section file's conventions: units in the key
+controllers in TOML (docs/wing.md §9), with the section file's conventions: units in the key
 names, chordwise positions of the controllers in half chords, one-line errors naming the
 file, line, table, key, value and what is allowed.
 

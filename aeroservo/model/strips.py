@@ -7,7 +7,7 @@ enters through a :class:`ModalBasis` (shapes of bending ``w`` and twist ``θ`` a
 generalized mass and stiffness), given directly or built by :func:`uniform_modes`
 (closed-form clamped-free modes of a uniform beam, a Rayleigh-Ritz basis).  The strips are
 the quadrature of the spanwise integral ``Q_i = ∫ (L φ_w,i + M φ_θ,i) dr`` (docs/wing.md
-(W.7)).
+(W.5)).
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ local chord and elastic axis.  Its signal rows, over the section's basis
 ``[q̈ | q̇ | q | z | β_ctrl | w_g | β_off]``, are mapped onto the wing's basis
 ``[q̈ | q̇ | q | z (all strips) | β_ctrl | w_g | β_off]`` by the strip's modal matrix ``T_s``
 (``y = φ_w(r_s) q``, ``α = φ_θ(r_s) q``, ``β = β_segment``) and integrated over the span,
-``Q = Σ_s Δr_s T_sᵀ F_s`` (docs/wing.md (W.7)-(W.9)); the descriptor is then assembled as
+``Q = Σ_s Δr_s T_sᵀ F_s`` (docs/wing.md (W.6)-(W.9)); the descriptor is then assembled as
 the section's is (docs/theory.md §5).
 """
 
@@ -35,7 +35,7 @@ __all__ = ["WingModel", "SpanController", "theodorsen_p", "local_section"]
 def theodorsen_p(p):
     """Theodorsen's function continued to complex ``p̄ = s b/U0``: ``K₁(p̄)/(K₀(p̄) + K₁(p̄))``.
 
-    On ``p̄ = ik`` it is ``C(k) = H₁⁽²⁾/(H₁⁽²⁾ + i H₀⁽²⁾)`` (docs/wing.md (W.14)).
+    On ``p̄ = ik`` it is ``C(k) = H₁⁽²⁾/(H₁⁽²⁾ + i H₀⁽²⁾)`` (docs/wing.md (W.12)).
 
     Parameters
     ----------
@@ -388,7 +388,7 @@ class WingModel(ModelBase):
         return T
 
     def _P(self, s, segment, cover=1.0, r=None, wake=None):
-        """Section basis of strip ``s`` -> the wing's basis (docs/wing.md (W.8)); the
+        """Section basis of strip ``s`` -> the wing's basis (docs/wing.md (W.7)); the
         section's lag states are those of wake ``wake`` (default the strip's own)."""
         nfs = 0 if segment < 0 else self.flaps[segment].nf
         Bs = Basis(2 + nfs, self.indicial.n, max(nfs, 1))
@@ -417,7 +417,7 @@ class WingModel(ModelBase):
     # ------------------------------------------------------------------ structure
     @cached_property
     def structure(self):
-        """``(M, C, K, k_ctrl)`` of the wing's coordinates (docs/wing.md (W.10))."""
+        """``(M, C, K, k_ctrl)`` of the wing's coordinates (docs/wing.md (W.8))."""
         nq, nm = self.nq, self.nm
         M, C, K = np.zeros((3, nq, nq))
         M[:nm, :nm], C[:nm, :nm] = self.modes.mass, self.modes.damping
@@ -442,7 +442,7 @@ class WingModel(ModelBase):
     # ------------------------------------------------------------------ signal rows
     def rows(self, U) -> dict:
         """The wing's signals over its basis: ``F`` (k, nq, size), ``w34`` (k, n_strips, size),
-        ``beta_set`` and ``beta_cmd`` (k, nf, size) (docs/wing.md (W.9)).
+        ``beta_set`` and ``beta_cmd`` (k, nf, size) (docs/wing.md (W.7)).
 
         Parameters
         ----------
@@ -535,7 +535,7 @@ class WingModel(ModelBase):
         return np.array(cols, dtype=np.intp)
 
     def descriptor(self, U):
-        """``E(U0) ẋ = A(U0) x + B(U0) u`` at speeds ``U`` (docs/wing.md (W.11)).
+        """``E(U0) ẋ = A(U0) x + B(U0) u`` at speeds ``U`` (docs/wing.md (W.9)).
 
         Parameters
         ----------
@@ -630,7 +630,7 @@ class WingModel(ModelBase):
 
     def divergence_speed(self) -> float | None:
         """Static divergence speed [m/s]: the lowest ``U0`` where ``det D(0; U0) = 0``
-        (docs/wing.md (W.16)).  Without controllers ``D(0; U0) = K_s - U0² K_a`` and the
+        (docs/wing.md (W.14)).  Without controllers ``D(0; U0) = K_s - U0² K_a`` and the
         speeds are the generalized eigenvalues of ``K_s q = U0² K_a q``; with controllers
         ``det D(0; U0)`` is scanned over ``U0 = 10⁻² .. 10² U_ref`` (geometric, 400 speeds)
         and its first sign change refined by Brent's method."""
@@ -668,7 +668,7 @@ class WingModel(ModelBase):
 
     # ------------------------------------------------------------------ frequency domain
     def frequency_matrix(self, U, s, lift=None):
-        """The dynamic matrix ``D(s; U0)`` of the wing's coordinates (docs/wing.md (W.13)).
+        """The dynamic matrix ``D(s; U0)`` of the wing's coordinates (docs/wing.md (W.11)).
 
         ``D(s) = M s² + C s + K - Σ_s Δr Tᵀ F_s(s) T - K_c G_a(s) β_set(s)`` with each strip's
         wake by the lift deficiency ``C(s b/U0)`` instead of lag states: exact Theodorsen
@@ -714,7 +714,7 @@ class WingModel(ModelBase):
         return 1.0 - sum(a * p / (p + bb) for a, bb in zip(lift.A, lift.b))
 
     def _strip_loads(self, sm, U, s, lift):
-        """``(F(s) per section q, (w34(s), w_eff(s)) vectors)`` of one strip (W.12)."""
+        """``(F(s) per section q, (w34(s), w_eff(s)) vectors)`` of one strip (W.10)."""
         lc = sm.loads
         v34 = lc.d_w * s + U * lc.e_w
         Cs = self._lift(sm, U, s, lift)
@@ -750,7 +750,7 @@ class WingModel(ModelBase):
 
     def exact_eigenvalue(self, U, s0, lift=None, tol=1e-12, max_iter=50):
         """An eigenvalue ``s`` of ``D(s; U0) q = 0`` near ``s0``, by Newton's method on
-        ``det D`` (``Δs = -1/tr(D⁻¹ D')``, docs/wing.md (W.15)).
+        ``det D`` (``Δs = -1/tr(D⁻¹ D')``, docs/wing.md (W.13)).
 
         Parameters
         ----------
@@ -783,7 +783,7 @@ class WingModel(ModelBase):
         raise RuntimeError(f"no eigenvalue of D(s; U={U}) converged from s0={s0}")
 
     def exact_flutter(self, U0, omega0, lift=None, tol=1e-10, max_iter=40):
-        """Flutter ``(U_F, ω_F)`` where ``det D(iω; U0) = 0`` (docs/wing.md (W.15)).
+        """Flutter ``(U_F, ω_F)`` where ``det D(iω; U0) = 0`` (docs/wing.md (W.13)).
 
         Newton's method on the neutral eigenvalue: at each speed the eigenvalue ``s(U0)``
         near ``iω`` (:meth:`exact_eigenvalue`), then a secant step on ``Re s(U0) = 0``.
