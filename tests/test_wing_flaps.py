@@ -98,3 +98,44 @@ def test_bad_segments_refused():
         _wing((FlapSegment(5.0, 7.0, FLAP),), ())
     with pytest.raises(ValueError, match="segment 1"):
         _wing((FlapSegment(1.0, 3.0, FLAP),), (SpanController(HeavePD(1, 0), 2.0, 1),))
+
+
+@pytest.mark.parametrize("close_others", [True, False])
+def test_open_loop_closes_to_the_model(close_others):
+    # 1 + G = 0: the poles of the negative-feedback loop of G at k = 1 are the eigenvalues of
+    # the model with that controller closed (the other one closed or opened with it).
+    import control as ct
+
+    segs = (FlapSegment(1.0, 2.5, FLAP), FlapSegment(4.0, 6.096, FLAP, t_half=0.002))
+    ctrls = (
+        SpanController(PressureDifference(-0.5, -0.8), 2.0, 0),
+        SpanController(AngleOfAttack(0.3, -2.0), 5.0, 1),
+    )
+    w = _wing(segs, ctrls)
+    assert [lp.name for lp in w.loops] == ["dp@2m", "aoa@5m"] and w.loops[1].flaps == (1,)
+    G = w.open_loop(120.0, "aoa@5m", close_others=close_others)
+    ref = w if close_others else w.replace(controllers=(ctrls[0].scaled(0.0), ctrls[1]))
+    lam = np.sort_complex(eigenvalues(ref, [120.0])[0])
+    poles = np.sort_complex(ct.poles(ct.feedback(G, 1)))
+    np.testing.assert_allclose(poles, lam, rtol=1e-8, atol=1e-8 * np.abs(lam).max())
+
+
+def test_gain_sweep_and_plant_export():
+    # The engine's sweep machinery takes the wing as any model: a gain path set by
+    # set_parameter, many wings in lockstep (each equal to its own sweep), the named plant.
+    from aeroservo.analysis.sweeps import analyse, set_parameter
+
+    seg = FlapSegment(2.25, 3.75, FLAP)
+    w = _wing((seg,), (SpanController(PressureDifference(-1.0, -0.8), 3.0),))
+    ws = [set_parameter(w, "controllers[0].controller.A_dp", a) for a in (0.0, -0.5, -1.0)]
+    assert ws[1].controllers[0].controller.A_dp == -0.5
+    packed = analyse(ws, (100, 200), 20)
+    for m, (intervals, crossings, _) in zip(ws, packed):
+        alone = stability(m, (100, 200), 20)
+        assert crossings[0].U == pytest.approx(alone.flutter_speed, rel=1e-9)
+    sys = w.system(120.0)
+    assert sys.input_labels == ["beta_off[0]", "w_g"]
+    assert sys.output_labels == list(w.dof_names) and sys.nstates == w.n_states
+    np.testing.assert_allclose(
+        np.sort_complex(np.linalg.eigvals(sys.A)), np.sort_complex(eigenvalues(w, [120.0])[0])
+    )

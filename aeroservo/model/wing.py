@@ -815,3 +815,92 @@ class WingModel(ModelBase):
             if abs(U_b - U_a) <= tol * U_b:
                 break
         return U_b, s_b.imag
+
+    # ------------------------------------------------------------------ feedback loops
+    @property
+    def loops(self) -> tuple:
+        """One :class:`~aeroservo.model.interface.Loop` per span controller: its label
+        (numbered when repeated), its sensor signals and the flap coordinates it commands."""
+        from .interface import Loop
+
+        labels = [c.label for c in self.controllers]
+        out = []
+        for i, c in enumerate(self.controllers):
+            name = c.label if labels.count(c.label) == 1 else f"{c.label}#{i + 1}"
+            sig = c.controller.signals
+            j0 = self._flap_offsets[0][c.segment]
+            w = c.controller.weights(self.flaps[c.segment].nf)
+            out.append(Loop(name, sig[0] if len(sig) == 1 else tuple(sig),
+                            tuple(j0 + int(j) for j in np.flatnonzero(w))))  # fmt: skip
+        return tuple(out)
+
+    def open_loop(self, U, loop, close_others=True):
+        """The loop transfer ``G(s)`` of one span controller at one speed (docs/wing.md §4).
+
+        Broken at the controller's command ``β_set`` (entering its segment's flap
+        coordinates with its weights), through the wing with the other controllers closed
+        (``close_others``; else opened), back through its sensor and gains: ``1 + G = 0`` is
+        the closed loop (negative feedback at ``k = 1``, as the section's).  The controller's
+        own gains are set to zero in the plant, so the states are the model's.
+
+        Parameters
+        ----------
+        U : float
+            Flow speed U0 [m/s].
+        loop : Loop, str or int
+            One of :attr:`loops`, its name or its index.
+        close_others : bool
+            Close the other span controllers (sequential loop closure).
+
+        Returns
+        -------
+        control.StateSpace
+            SISO: input ``beta_set``, output ``loop`` [flap units].
+        """
+        import control as ct
+
+        from .interface import Loop, _one_speed, sysname
+
+        loops, names = self.loops, [lp.name for lp in self.loops]
+        if not loops:
+            return ModelBase.open_loop(self, U, loop)
+        if isinstance(loop, Loop) and loop in loops:
+            i = loops.index(loop)
+        elif isinstance(loop, str) and loop in names:
+            i = names.index(loop)
+        elif (
+            isinstance(loop, (int, np.integer))
+            and not isinstance(loop, bool)
+            and 0 <= loop < len(loops)
+        ):
+            i = int(loop)
+        else:
+            raise ValueError(f"loop={loop!r} is not one of the loops {names} of {self.label!r}")
+        u = _one_speed(U)
+        ctrls = tuple(
+            c.scaled(0.0) if (k == i or not close_others) else c
+            for k, c in enumerate(self.controllers)
+        )
+        m = self.replace(controllers=ctrls)
+        E, A, B = (X[0] for X in m.descriptor(u))
+        Mx, Nu = np.linalg.solve(E, A), np.linalg.solve(E, B)
+        r = self._sensor_row(i, u)[0][0]
+        Bw, nq = self.basis, self.nq
+        ucols = [Bw.boff + j for j in range(self.nf)] + [Bw.wg]
+        C = r[self._xcols] + r[Bw.qdd] @ Mx[:nq]
+        D = r[ucols] + r[Bw.qdd] @ Nu[:nq]
+        c = self.controllers[i]
+        j0 = self._flap_offsets[0][c.segment]
+        w = np.zeros(self.nf + 1)
+        wc = c.controller.weights(self.flaps[c.segment].nf)
+        w[j0 : j0 + wc.size] = wc
+        return ct.ss(
+            Mx,
+            Nu @ w[:, None],
+            -C[None, :],
+            -(D @ w).reshape(1, 1),
+            inputs=["beta_set"],
+            outputs=["loop"],
+            states=list(self.state_names),
+            name=sysname(f"G {names[i]} {self.label} U={float(U):g}"),
+        )
