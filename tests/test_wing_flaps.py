@@ -130,7 +130,7 @@ def test_gain_sweep_and_plant_export():
     ws = [set_parameter(w, "controllers[0].controller.A_dp", a) for a in (0.0, -0.5, -1.0)]
     assert ws[1].controllers[0].controller.A_dp == -0.5
     packed = analyse(ws, (100, 200), 20)
-    for m, (intervals, crossings, _) in zip(ws, packed):
+    for m, (_intervals, crossings, _) in zip(ws, packed):
         alone = stability(m, (100, 200), 20)
         assert crossings[0].U == pytest.approx(alone.flutter_speed, rel=1e-9)
     sys = w.system(120.0)
