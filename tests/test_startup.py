@@ -184,7 +184,7 @@ def test_pencil_and_descriptor_in_one_evaluation_equal_two_calls(U):
     # together; the values must be those of the cached pencil and descriptor, bit for bit
     U = np.array(U)
     for one, two in zip(_models(), _models()):
-        pencil, got = one._pencil_and_descriptor(U)
+        pencil, got = one.pencil_and_descriptor(U)
         assert one.pencil is pencil
         ref = two.pencil
         assert np.array_equal(pencil.coef, ref.coef) and pencil.shapes == ref.shapes
