@@ -283,3 +283,27 @@ def test_exact_frequency_matrix_is_singular_at_the_package_flutter_point():
     )
     if "frequency_matrix" not in inspect.getsource(frequency):
         pytest.skip("the frequency-domain solution does not take a contract model yet")
+
+
+def test_the_minimal_model_of_docs_contract_md():
+    """docs/contract.md's galloping section, run as printed: its onset is Den Hartog's
+    closed form ``U_g = 4ζωm/(ρd|H|)``, proportional to ζ along a sweep, and marching
+    measures its eigenvalue."""
+    import pathlib
+
+    text = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "contract.md").read_text()
+    start = text.index("```python\n") + len("```python\n")
+    ns = {}
+    exec(text[start : text.index("```", start)], ns)
+    model, res = ns["model"], ns["res"]
+    U_g = 4 * model.zeta * model.omega * model.m / (model.rho * model.d * abs(model.H))
+    assert abs(res.flutter_speed / U_g - 1) < 1e-9
+    assert f"onset {U_g:.6f} m/s" in text
+    sw = sweeps.sweep(model, {"zeta": [0.005, 0.02]}, U_range=(0.1, 10), n_jobs=1, quiet=True)
+    assert np.allclose(sw.upper_limit(sw.configurations[0]), [U_g / 2, 2 * U_g], rtol=1e-9)
+    run = marching.march(model, 1.6, signal="y")
+    assert abs(run.measured - run.eigenvalue) < 1e-6 * abs(run.eigenvalue)
+    with pytest.raises(ValueError, match="no built-in feedback loop"):
+        model.open_loop(1.0, 0)
+    with pytest.raises(NotImplementedError, match="galloping section"):
+        model.frequency_matrix(1.0, 1j)

@@ -282,7 +282,8 @@ def march(
         loop, and at most 1/40 of the critical period.
     x0 : array_like or str, optional
         Initial state; default ``'pitch'``: ``α(0) = 1e-3`` rad, everything else at rest (a
-        simple displacement that excites every mode).  ``'mode'`` starts on the real part of
+        simple displacement that excites every mode; a model without pitch: its first
+        displacement).  ``'mode'`` starts on the real part of
         the critical eigenvector of the closed-loop matrix.
     signal : str
         Closed-loop output to fit (default ``'alpha'``).
@@ -326,13 +327,16 @@ def march(
             "to fit: lengthen T or shorten dt"
         )
     names = list(sys.state_labels)
+    # the pitch displacement, or a model's first displacement state if it has no pitch
+    nq = len(model.dof_names)
+    i_d = names.index("alpha") if "alpha" in model.dof_names else nq
     if x0 is None or (isinstance(x0, str) and x0 == "pitch"):
         x = np.zeros(sys.nstates)
-        x[names.index("alpha")] = 1e-3
+        x[i_d] = 1e-3
     elif isinstance(x0, str) and x0 == "mode":
         w, v = np.linalg.eig(sys.A)
         j = np.argmin(np.abs(w - lam_c))
-        vec = v[:, j] / v[names.index("alpha"), j]
+        vec = v[:, j] / v[i_d, j]
         x = 1e-3 * vec.real
     elif isinstance(x0, str):
         raise ValueError(f"x0={x0!r}: give 'pitch', 'mode' or an array of {sys.nstates} states")
