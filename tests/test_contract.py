@@ -307,3 +307,77 @@ def test_the_minimal_model_of_docs_contract_md():
         model.open_loop(1.0, 0)
     with pytest.raises(NotImplementedError, match="galloping section"):
         model.frequency_matrix(1.0, 1j)
+
+
+def figure(path):
+    """The external model against the package's section, and its loop's root locus.
+
+    ``python tests/test_contract.py docs/figures/external_model.png`` redraws it.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from aeroservo.plotting.style import OKABE_ITO, rc_context
+
+    ext, own = reference_pair()
+    r_own, r_ext = stability.stability(own, U_RANGE), stability.stability(ext, U_RANGE)
+    with rc_context():
+        fig, ax = plt.subplots(1, 3, figsize=(12, 4.2), layout="constrained")
+        for res, kw in (
+            (r_own, dict(lw=3.0, alpha=0.45)),
+            (r_ext, dict(ls="none", marker="o", ms=2.5)),
+        ):
+            U, lam, groups = res.values, res.eigenvalues, res.modes
+            colour = 0
+            for j in range(lam.shape[1]):
+                up = lam[:, j].imag > 0
+                if not up.any() or np.all(groups[up, j] == "wake"):
+                    continue
+                c = (OKABE_ITO["blue"], OKABE_ITO["vermillion"], OKABE_ITO["bluish green"])[
+                    colour % 3
+                ]
+                colour += 1
+                ax[0].plot(U[up], lam[up, j].imag / (2 * np.pi), color=c, **kw)
+                ax[1].plot(U[up], -lam[up, j].real / np.abs(lam[up, j]), color=c, **kw)
+        for a in ax[:2]:
+            a.axvline(r_own.flutter_speed, color="0.5", lw=0.8, ls=":")
+            a.set_xlabel("flow speed $U_0$ [m/s]")
+        ax[0].set_ylabel("frequency [Hz]")
+        ax[1].set_ylabel("damping ratio $-\\mathrm{Re}\\,\\lambda/|\\lambda|$ [-]")
+        ax[1].axhline(0.0, color="0.5", lw=0.8)
+        ax[0].set_title("lines: package section, dots: external model", fontsize=9)
+        ax[1].set_title(
+            f"flutter (dotted) {r_ext.flutter_speed:.6f} m/s external, "
+            f"{r_own.flutter_speed:.6f} m/s package",
+            fontsize=9,
+        )
+        e2, _ = reference_pair(g_d=20.0)
+        U = 40.0
+        G = e2.open_loop(U)
+        K_u = loci.gain_continuation(G, 50.0).stable_intervals[0].upper.k
+        ks = np.linspace(0.0, 2 * K_u, 121)
+        P = loci.closed_loop_poles(G, ks)
+        osc = P.imag > 1.0
+        ax[2].plot(P.real[osc], P.imag[osc], ".", ms=2, color="0.4", label="poles, 0 ≤ k ≤ 2 $K_u$")
+        for k, mk, lab in ((1.0, "s", "$k = 1$ (the model)"), (K_u, "D", f"$K_u = {K_u:.4f}$")):
+            p = loci.closed_loop_poles(G, [k])[0]
+            p = p[p.imag > 1.0]
+            ax[2].plot(p.real, p.imag, mk, mfc="none", ms=7, color="k", ls="none", label=lab)
+        ax[2].axvline(0.0, color="0.5", lw=0.8)
+        ax[2].set_xlabel("Re $\\lambda$ [1/s]")
+        ax[2].set_ylabel("Im $\\lambda$ [rad/s]")
+        ax[2].set_ylim(56.0, 66.0)
+        ax[2].set_title(f"pitch branch of the pitch-rate loop, $U_0$ = {U:g} m/s", fontsize=9)
+        fig.legend(
+            *ax[2].get_legend_handles_labels(), loc="outside lower right", ncols=3, fontsize=8
+        )
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+
+
+if __name__ == "__main__":
+    import sys
+
+    figure(sys.argv[1] if len(sys.argv) > 1 else "external_model.png")
