@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_speed
+
 __all__ = [
     "FlutterMode",
     "flutter_mode",
@@ -167,7 +169,7 @@ def flutter_mode(model, result, crossing=None):
     else:
         u = np.array([f.shape.u(eps) for f in flaps])
     return FlutterMode(
-        label=getattr(model, "label", ""),
+        label=model.label,
         U=U,
         kind=crossing.kind,
         eigenvalue=complex(lam[j]),
@@ -266,7 +268,7 @@ def load_psd(models, U, spectrum, output="L", f_range=(0.05, 200.0), n=800):
         _check_stable(sys, m, U)
         G = np.asarray(sys(1j * om)).reshape(-1)
         out[name] = 2 * math.pi * np.abs(G) ** 2 * spectrum.psd(om, U)
-        labels[name] = getattr(m, "label", name)
+        labels[name] = m.label
     return LoadPSD(float(U), output, _UNITS.get(output, ""), f, out, labels, spectrum)
 
 
@@ -313,27 +315,28 @@ class LoopResponse:
         return plot_loop_response(self, axes=axes, ultimate_gain=ultimate_gain)
 
 
-def loop_response(model, U, f_range=(0.1, 500.0), n=2000):
-    """Bode data and margins of ``model``'s broken loop at ``U`` [m/s].
+def loop_response(model, U, f_range=(0.1, 500.0), n=2000, loop=0):
+    """Bode data and margins of one of ``model``'s loops broken at ``U`` [m/s].
 
-    Uses :func:`aeroservo.analysis.loci.loop_transfer` and python-control's ``margin``.
+    Uses the model's ``open_loop(U, loop)`` (the other loops closed, docs/contract.md) and
+    python-control's ``margin``.
 
     Parameters
     ----------
     model : Model
-        With a controller.
+        With a built-in loop (a controller).
     U : float
         Flow speed [m/s].
     f_range : (float, float)
         Frequency range [Hz].
     n : int
         Number of frequencies (log grid).
+    loop : Loop, str or int
+        Which of ``model.loops`` (default the first).
     """
     import control as ct
 
-    from .loci import loop_transfer
-
-    G = loop_transfer(model, U)
+    G = model.open_loop(check_speed(U), loop)
     f = np.logspace(math.log10(f_range[0]), math.log10(f_range[1]), int(n))
     resp = np.asarray(G(1j * 2 * math.pi * f)).reshape(-1)
     gm, pm, wcg, wcp = ct.margin(G)
@@ -342,7 +345,7 @@ def loop_response(model, U, f_range=(0.1, 500.0), n=2000):
         return float(w) / (2 * math.pi) if np.isfinite(w) else math.nan
 
     return LoopResponse(
-        getattr(model, "label", ""),
+        model.label,
         float(U),
         f,
         resp,

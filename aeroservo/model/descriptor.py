@@ -302,10 +302,15 @@ class Model(ModelBase):
         return structural_matrices(self.section, self.flap)
 
     @property
-    def _kc(self):
-        """Actuator forces per unit ``β_ctrl,j`` as an ``(nq, max(nf, 1))`` matrix."""
+    def actuator_forces(self) -> np.ndarray:
+        """Actuator forces per unit ``β_ctrl,j`` as an ``(nq, max(nf, 1))`` matrix (T.18)."""
         kc = self.structure[3]
         return kc[:, None] if kc.ndim == 1 else kc
+
+    @property
+    def _kc(self):
+        """Alias of :attr:`actuator_forces` (kept for the block assembly)."""
+        return self.actuator_forces
 
     @cached_property
     def pressure(self):
@@ -527,7 +532,7 @@ class Model(ModelBase):
         rows = self._rows(U) if rows is None else rows
         Bs, nq, nz, k, n = self.basis, self.nq, self.nz, U.size, self.n_states
         Ms, Cs, Ks, _ = self.structure
-        kc = self._kc
+        kc = self.actuator_forces
         lags = self.lag_flaps
         # Residual rows R·s = 0 of the structure equations.
         R = -rows["F"]
