@@ -202,7 +202,12 @@ def test_results_to_json_and_critical_eigenvector():
     c = r.flutter
     assert json.loads(c.to_json())["kind"] == "flutter"
     assert str(r.stable_intervals[0]) == "[<=1.000, 75.281]"
-    assert json.loads(json.dumps(r.stable_intervals[0].to_dict()))["hi"] == c.U
+    assert json.loads(json.dumps(r.stable_intervals[0].to_dict()))["hi_m_s"] == c.U
+    # one to_dict per result, the units in the keys
+    assert d["U_range_m_s"] == [1.0, 300.0] and d["flutter_speed_m_s"] == c.U
+    assert d["crossings"][0]["U_m_s"] == c.U
+    assert d["crossings"][0]["frequency_Hz"] == pytest.approx(c.frequency / (2 * math.pi))
+    assert d["branch_names"] == list(r.branch_names)
     # (A - λE) v = 0 at the crossing: the eigenvector is the flutter mode
     E, A, _ = m.descriptor([c.U])
     v = c.eigenvector

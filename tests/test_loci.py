@@ -57,7 +57,7 @@ def test_root_locus_crosses_at_reference_gain_at_flutter_speed(sweeps, name, app
     assert abs(k.k - 1.0) < 1e-3  # the requirement
     assert abs(k.k - 1.0) < 1e-6  # what the 1e-10 speed tolerance actually gives
     assert k.frequency == pytest.approx(c.frequency, rel=1e-6)
-    assert k.mode == c.mode
+    assert k.dominant == c.dominant  # the group at the crossing, one point of both
 
 
 def test_lower_band_edge_and_lagged_loop(sweeps):

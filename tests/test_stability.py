@@ -145,3 +145,61 @@ def test_summary_and_plot(reference_results):
 def test_bad_sweep_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         stability(reference_model("flap"), **kwargs)
+
+
+# ------------------------------------------------------------------ branch identity
+def _hodges_pierce():
+    import pathlib
+    import re
+
+    import aeroservo
+    from aeroservo.model.sectionfile import load_case
+
+    path = pathlib.Path(aeroservo.__file__).parent / "data" / "hodges_pierce.toml"
+    text = path.read_text(encoding="utf-8")
+    raw = {k: float(v) for k, v in re.findall(r"^(\w+) = ([-+.\deE]+)", text, flags=re.M)}
+    return load_case(str(path)), raw
+
+
+def test_branches_named_by_the_uncoupled_mode_they_start_as():
+    import json
+
+    case, raw = _hodges_pierce()
+    r = stability(case.model, case.U_range, 40)
+    # independent source: the uncoupled frequencies written in the file
+    w_alpha = raw["omega_alpha_rad_s"]
+    w_h = raw["omega_h_ratio"] * w_alpha
+    lam0 = r.eigenvalues[0]
+    up = lam0.imag > 0
+    for omega, name in ((w_alpha, "pitch"), (w_h, "heave")):
+        j = np.nonzero(up)[0][np.argmin(np.abs(np.abs(lam0[up]) - omega))]
+        assert abs(abs(lam0[j]) - omega) < 0.05 * omega  # the branch starts at it
+        assert r.branch_names[j] == name
+    # every crossing carries its branch's start name and its participation there
+    for c in r.crossings:
+        assert c.mode == r.branch_names[c.branch]
+        assert sum(c.participation.values()) == pytest.approx(1.0, rel=1e-12)
+        assert set(c.participation) <= set(case.model.state_groups)
+    # the same names in the JSON data
+    d = json.loads(r.to_json())
+    assert d["branch_names"] == list(r.branch_names)
+    assert [c["mode"] for c in d["crossings"]] == [c.mode for c in r.crossings]
+    assert [c["participation"] for c in d["crossings"]] == [c.participation for c in r.crossings]
+
+
+def test_branch_name_is_constant_along_the_branch_reference():
+    # the reference section: flap, pitch and heave branches start at ω_fl, ω_α, ω_y
+    # (independent source: the section's own uncoupled frequencies, docs/theory.md §6)
+    m = reference_model("dp_08")
+    r = stability(m, (1.0, 300.0), 40)
+    lam0 = r.eigenvalues[0]
+    for omega, name in (
+        (m.flap.omega_fl, "flap"),
+        (m.section.omega_alpha, "pitch"),
+        (m.section.omega_y, "heave"),
+    ):
+        up = np.nonzero(lam0.imag > 0)[0]
+        j = up[np.argmin(np.abs(np.log(np.abs(lam0[up]) / omega)))]
+        assert r.branch_names[j] == name
+    assert r.flutter.mode == r.branch_names[r.flutter.branch]
+    assert r.unstable_at_start[0][1] == "flap"  # the 54 Hz flap mode, unstable at 1 m/s

@@ -31,9 +31,14 @@ evaluation and the closed-form derivative), ``divergence_speed()`` and
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, fields
+
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from .._checks import check_speed_range
+from .._io import to_jsonable
 from .._linalg import equilibrated_cond
 from ..errors import UnresolvedCrossingWarning
 from ..model.descriptor import Model
@@ -42,9 +47,9 @@ from .continuation import (
     DEFAULT_N,
     NEUTRAL_TOL,
     XTOL_REL,
+    ContinuationResult,
     Crossing,
     Problem,
-    StabilityResult,
     StableInterval,
     check_grid_size,
     continuation_many,
@@ -64,7 +69,141 @@ __all__ = [
     "DEFAULT_N",
     "XTOL_REL",
     "NEUTRAL_TOL",
+    "uncoupled_frequencies",
 ]
+
+
+@dataclass
+class StabilityResult(ContinuationResult):
+    """Outcome of :func:`stability`: a continuation over the flow speed ``U0`` [m/s].
+
+    The attributes of :class:`~aeroservo.analysis.continuation.ContinuationResult`
+    (:attr:`value_range` is also :attr:`U_range`), the branches named by the uncoupled
+    structural mode each continues (:func:`uncoupled_frequencies`), and:
+
+    Attributes
+    ----------
+    divergence_static, reversal : float or None
+        Static divergence (rigid section) and control reversal speeds from the closed
+        forms of docs/theory.md §5 [m/s] (of models that have them).
+    """
+
+    divergence_static: float | None = None
+    reversal: float | None = None
+
+    @property
+    def U_range(self) -> tuple:
+        """The range of speeds asked for [m/s] (:attr:`value_range`)."""
+        return self.value_range
+
+    @property
+    def flutter_speed(self) -> float | None:
+        """The lowest flutter onset speed [m/s], or ``None``."""
+        c = self.flutter
+        return None if c is None else c.value
+
+    @property
+    def divergence_speed(self) -> float | None:
+        """The lowest divergence onset speed [m/s], or ``None``."""
+        c = self.divergence
+        return None if c is None else c.value
+
+    @property
+    def critical_speed(self) -> float | None:
+        """Upper end of the stable interval that starts at the lowest speed [m/s].
+
+        ``None`` if unstable at the lowest speed, or stable over the whole range.
+        """
+        return self.critical_value
+
+    def to_dict(self) -> dict:
+        """JSON data with the units in the keys (``U_m_s``, ``frequency_Hz``, ...)."""
+        d = super().to_dict()
+        d.update(
+            to_jsonable(
+                {
+                    "flutter_speed_m_s": self.flutter_speed,
+                    "divergence_speed_m_s": self.divergence_speed,
+                    "divergence_static_m_s": self.divergence_static,
+                    "reversal_m_s": self.reversal,
+                }
+            )
+        )
+        return d
+
+    def summary(self) -> str:
+        lines = self._summary_lines()
+        if self.divergence_static is not None:
+            lines.append(f"  static divergence (rigid section) {self.divergence_static:.4f} m/s")
+        if self.reversal is not None:
+            lines.append(f"  control reversal {self.reversal:.4f} m/s")
+        return "\n".join(lines)
+
+    @classmethod
+    def of(cls, result, **extra):
+        """The speed result of a continuation ``result`` over ``U`` (its data shared).
+
+        Parameters
+        ----------
+        result : ContinuationResult
+        **extra
+            :attr:`divergence_static`, :attr:`reversal`.
+        """
+        base = {f.name: getattr(result, f.name) for f in fields(ContinuationResult)}
+        return cls(**base, **extra)
+
+
+def uncoupled_frequencies(model, U) -> np.ndarray:
+    """``ω_i = √(K_ii/M_ii)`` [rad/s] of each structural coordinate alone (the others
+    held), from the descriptor at speed ``U``: ``M`` the velocity rows' ``E`` block and
+    ``-K`` the block of ``A`` coupling them to the displacements (docs/theory.md §5);
+    NaN where ``K_ii/M_ii`` is not positive.
+
+    Parameters
+    ----------
+    model : Model
+        Any object with the interface of the module notes.
+    U : float
+        Flow speed [m/s] (the aerodynamic terms at it are included; low speeds are best).
+    """
+    nq = len(model.dof_names)
+    E, A = model.descriptor(np.array([float(U)]))[:2]
+    M = np.diag(E[0, :nq, :nq])
+    K = -np.diag(A[0, :nq, nq : 2 * nq])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w2 = K / M
+    return np.where(np.isfinite(w2) & (w2 > 0), np.sqrt(np.abs(w2)), np.nan)
+
+
+#: A branch continues an uncoupled mode when its ``|λ|`` at the lowest speed is within
+#: this factor of the mode's frequency (else it is named by its dominant group there).
+MATCH_FACTOR = 2.0
+
+
+def _branch_names(model, res) -> list:
+    """The identity of each branch at the lowest speed: the uncoupled structural mode it
+    continues (one-to-one by frequency, the dominant group there breaking ties), its
+    conjugate's name, or its dominant group there."""
+    nq = len(model.dof_names)
+    groups = list(model.state_groups)[nq : 2 * nq]
+    names = [str(m) for m in res.modes[0]]
+    lam0 = res.eigenvalues[0]
+    omega = uncoupled_frequencies(model, res.values[0])
+    upper = np.nonzero(lam0.imag > 1e-9 * (np.abs(lam0) + 1))[0]
+    dofs = np.nonzero(np.isfinite(omega))[0]
+    if upper.size and dofs.size:
+        with np.errstate(divide="ignore"):
+            dist = np.abs(np.log(np.abs(lam0[upper])[None, :] / omega[dofs, None]))
+        other = np.array([[names[j] != groups[i] for j in upper] for i in dofs])
+        cost = dist + 0.5 * other
+        rows, cols = linear_sum_assignment(np.where(np.isfinite(cost), cost, 1e300))
+        for i, j in zip(rows, cols):
+            if dist[i, j] <= math.log(MATCH_FACTOR):
+                names[upper[j]] = groups[dofs[i]]
+    for j in np.nonzero(lam0.imag < -1e-9 * (np.abs(lam0) + 1))[0]:
+        partner = int(np.argmin(np.abs(lam0 - lam0[j].conjugate())))
+        names[j] = names[partner]
+    return names
 
 
 def _pencil(model):
@@ -286,8 +425,11 @@ def stability_many(
         ranges=ranges,
         stacklevel=stacklevel,
     )
+    out = []
     for model, res in zip(models, results):
         div = model.divergence_speed() if hasattr(model, "divergence_speed") else None
         rev = model.reversal_speed() if hasattr(model, "reversal_speed") else None
-        res.divergence_static, res.reversal = div, rev
-    return results
+        res = StabilityResult.of(res, divergence_static=div, reversal=rev)
+        res.rename_branches(_branch_names(model, res))
+        out.append(res)
+    return out

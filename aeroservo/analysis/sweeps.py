@@ -42,11 +42,9 @@ from .continuation import (
     DEFAULT_N,
     XTOL_REL,
     Crossing,
+    LimitQueries,
     StableInterval,
     check_xtol_rel,
-    first_crossing,
-    lower_limit,
-    upper_limit,
 )
 from .stability import _speed_grid, stability_many
 
@@ -250,8 +248,12 @@ def _one_thread():
 
 # ============================================================================ results
 @dataclass(frozen=True)
-class SweepPoint(ResultMixin):
+class SweepPoint(LimitQueries, ResultMixin):
     """Stability of one configuration at one parameter value.
+
+    The queries (:meth:`first`, :attr:`upper_limit`, :attr:`lower_limit`, ...) are those
+    of every result (:class:`~aeroservo.analysis.continuation.LimitQueries`), over the
+    speed [m/s].
 
     Attributes
     ----------
@@ -268,36 +270,6 @@ class SweepPoint(ResultMixin):
     stable_intervals: tuple
     crossings: tuple
     unstable_at_start: tuple
-
-    def first(self, kind, direction=1):
-        """The lowest-speed crossing of ``kind`` with ``direction``, or ``None``.
-
-        Parameters
-        ----------
-        kind : str
-            ``'flutter'``, ``'divergence'`` or ``'singular'``.
-        direction : int
-            ``+1`` (stability lost) or ``-1`` (regained).
-        """
-        return first_crossing(self.crossings, kind, direction)
-
-    @property
-    def stable_at_start(self) -> bool:
-        return not self.unstable_at_start
-
-    @property
-    def upper_limit(self) -> float:
-        """Upper end of the lowest stable interval [m/s]: the stability limit.
-
-        ``nan`` if never stable in the sweep, or stable up to its highest speed (the
-        query of :attr:`StabilityResult.upper_limit`).
-        """
-        return upper_limit(self.stable_intervals)
-
-    @property
-    def lower_limit(self) -> float:
-        """Lower end of the lowest stable interval when unstable below it [m/s], else ``nan``."""
-        return lower_limit(self.stable_intervals)
 
 
 @dataclass

@@ -93,11 +93,13 @@ from .problem import (
     unstable_count,
 )
 from .results import (
+    ContinuationResult,
     Crossing,
-    StabilityResult,
+    LimitQueries,
     StableInterval,
     first_crossing,
     lower_limit,
+    unit_key,
     upper_limit,
 )
 
@@ -105,7 +107,9 @@ __all__ = [
     "Problem",
     "Crossing",
     "StableInterval",
-    "StabilityResult",
+    "ContinuationResult",
+    "LimitQueries",
+    "unit_key",
     "continuation",
     "continuation_many",
     "eigenvalues_with_rounding",

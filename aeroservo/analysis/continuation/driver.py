@@ -28,7 +28,7 @@ from .problem import (
     unstable_count,
 )
 from .refine import _refine
-from .results import StabilityResult, StableInterval
+from .results import ContinuationResult, StableInterval
 
 
 def _drive(gens):
@@ -74,13 +74,13 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     xtol_rel : float
         Relative tolerance of every crossing, in ``(0, 1)``.
     range_ : (float, float), optional
-        Stored as :attr:`StabilityResult.U_range` (default the grid's ends).
+        Stored as :attr:`ContinuationResult.value_range` (default the grid's ends).
     stacklevel : int
         Of the warnings, counted from the caller of this function.
 
     Returns
     -------
-    StabilityResult
+    ContinuationResult
     """
     return continuation_many(
         [problem], [grid], xtol_rel=xtol_rel, ranges=[range_], stacklevel=stacklevel + 1
@@ -104,13 +104,13 @@ def continuation_many(problems, grids, *, xtol_rel=XTOL_REL, ranges=None, stackl
     xtol_rel : float
         Relative tolerance of every crossing, in ``(0, 1)``.
     ranges : sequence of (float, float) or None, optional
-        :attr:`StabilityResult.U_range` of each result (default the grids' ends).
+        :attr:`ContinuationResult.value_range` of each result (default the grids' ends).
     stacklevel : int
         Of the warnings, counted from the caller of this function.
 
     Returns
     -------
-    list of StabilityResult
+    list of ContinuationResult
         In the order of ``problems``.
     """
     xtol_rel = check_xtol_rel(xtol_rel)
@@ -360,7 +360,7 @@ def _crossings(problem, pts, grid, br, xtol_rel, range_, stacklevel):
         kind = "flutter" if abs(l0.imag) > 1e-9 * (abs(l0) + 1) else "divergence"
         start.append((kind, str(lab_t[0, j]), complex(l0)))
     rng = tuple(float(x) for x in (range_ or (grid[0], grid[-1])))
-    return StabilityResult(
+    res = ContinuationResult(
         problem.label,
         br.P,
         lam_t,
@@ -368,12 +368,15 @@ def _crossings(problem, pts, grid, br, xtol_rel, range_, stacklevel):
         crossings,
         intervals,
         start,
-        U_range=rng,
+        value_range=rng,
         parameter=problem.parameter,
         unit=problem.unit,
         state_names=tuple(problem.state_names),
         evaluations=pts.evaluations,
     )
+    # a branch is named by its identity where it starts: its dominant group there
+    res.rename_branches(lab_t[0])
+    return res
 
 
 def _warn_clusters(problem, crossings, stacklevel):

@@ -144,6 +144,7 @@ def _located(problem, items, xtol_rel, stacklevel):
                     it["v"],
                     problem.parameter,
                     problem.unit,
+                    it.get("part"),
                 )
             )
             continue
@@ -162,6 +163,7 @@ def _located(problem, items, xtol_rel, stacklevel):
                 it["v"],
                 problem.parameter,
                 problem.unit,
+                it.get("part"),
             )
         )
     out.sort(key=lambda c: c.value)
@@ -269,12 +271,21 @@ def _evaluate_iterates(problem, pts, live, x):
                 it["dlam_x"] = complex(dl[i, j])
         it["x_now"] = x[i]
         it["lab_x"] = str(pts.names[lab[i, it["j"]]])
+        it["part_x"] = _participation(pts, W[i][:, it["j"]])
     w = np.asarray(problem.weights(x), dtype=float)
     for i, it in enumerate(live):  # the critical eigenvector, normalised
         vfull = V[i][:, it["j"]]
         if problem.transform is not None:
             vfull = problem.transform @ vfull
         it["v_x"] = _normalise(vfull, w[i], pts.keep)
+
+
+def _participation(pts, w):
+    """``{group: fraction}`` of the weighted energy ``|w|²`` of one weighted eigenvector."""
+    e = (w.real**2 + w.imag**2) @ pts.G
+    tot = float(e.sum())
+    e = e / tot if tot > 0 else e
+    return {str(g): float(f) for g, f in zip(pts.names, e)}
 
 
 def _hermite_root(a, b, fa, fb, da, db):
@@ -330,6 +341,7 @@ def _step(it, xtol_rel):
     tol = xtol_rel * max(abs(x), 1e-300)
     if it["x"] is None or a <= x <= b:
         it["x"], it["lam"], it["v"], it["mode"] = x, it["lam_x"], it["v_x"], it["lab_x"]
+        it["part"] = it["part_x"]
     if not (a < x < b and np.isfinite(f)):  # moved off the bracket or undefined: bisect
         if b - a <= 2 * tol:
             it["done"] = True

@@ -1,4 +1,12 @@
-"""Results of a continuation and their queries (docs/theory.md §5)."""
+"""Results of a continuation and their queries (docs/theory.md §5).
+
+:class:`Crossing` and :class:`StableInterval` are the answers; :class:`LimitQueries` the
+queries on them (the lowest crossing of a kind, the ends of the lowest stable interval),
+written once and shared by every result that holds crossings and intervals (this
+module's :class:`ContinuationResult`, the speed analysis' result, a sweep's points);
+:class:`ContinuationResult` is the parameter-neutral outcome of a continuation.  Every
+``to_dict()`` gives the units in its keys (``U_m_s``, ``frequency_Hz``).
+"""
 
 from __future__ import annotations
 
@@ -7,8 +15,30 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..._io import ResultMixin
+from ..._io import ResultMixin, to_jsonable
 from .problem import unstable
+
+__all__ = [
+    "Crossing",
+    "StableInterval",
+    "LimitQueries",
+    "ContinuationResult",
+    "first_crossing",
+    "upper_limit",
+    "lower_limit",
+    "unit_key",
+]
+
+
+def unit_key(name, unit) -> str:
+    """A key naming a quantity and its unit: ``('U', 'm/s') -> 'U_m_s'``, ``('k', '') -> 'k'``.
+
+    Parameters
+    ----------
+    name, unit : str
+    """
+    unit = str(unit).replace("/", "_").replace(" ", "_")
+    return f"{name}_{unit}" if unit else str(name)
 
 
 @dataclass(frozen=True)
@@ -27,11 +57,12 @@ class Crossing(ResultMixin):
     frequency : float
         ``Im λ`` at the crossing [rad/s] (0 for divergence and singular).
     mode : str
-        Dominant group of the mode: heave, pitch, flap, wake or actuator.
+        The identity of the branch where it starts (:attr:`ContinuationResult.branch_names`:
+        the uncoupled mode it continues, e.g. ``'pitch'``), the same along the branch.
     eigenvalue : complex
         The eigenvalue at the crossing (``inf`` for singular).
     branch : int
-        Index of the tracked branch in :attr:`StabilityResult.eigenvalues`.
+        Index of the tracked branch in :attr:`ContinuationResult.eigenvalues`.
     resolved : bool
         Whether the tolerance was met (see :class:`UnresolvedCrossingWarning`).
     eigenvector : ndarray or None
@@ -39,6 +70,9 @@ class Crossing(ResultMixin):
         weighted component real), e.g. for the flutter mode shape.
     parameter, unit : str
         Name and unit of the parameter.
+    participation : dict or None
+        ``{group: fraction}`` of the weighted energy of the critical eigenvector at the
+        crossing (fractions sum to 1); :attr:`dominant` is its largest.
     """
 
     value: float
@@ -52,6 +86,7 @@ class Crossing(ResultMixin):
     eigenvector: np.ndarray | None = field(default=None, compare=False, repr=False)
     parameter: str = "U"
     unit: str = "m/s"
+    participation: dict | None = field(default=None, compare=False)
 
     @property
     def U(self) -> float:
@@ -72,16 +107,48 @@ class Crossing(ResultMixin):
         """``2π/ω`` [s] (``inf`` for a non-oscillatory crossing)."""
         return 2 * np.pi / self.frequency if self.frequency > 0 else np.inf
 
+    @property
+    def dominant(self) -> str:
+        """The group of the largest :attr:`participation` at the crossing (else :attr:`mode`)."""
+        if not self.participation:
+            return self.mode
+        return max(self.participation, key=self.participation.get)
+
+    def _share(self) -> str:
+        """``'pitch mode, 62% heave'``: the identity and, if another group dominates at
+        the crossing, its share there."""
+        dom = self.dominant
+        if dom == self.mode or not self.participation:
+            return f"{self.mode} mode"
+        return f"{self.mode} mode, {100 * self.participation[dom]:.0f}% {dom} at the crossing"
+
     def describe(self) -> str:
         f = f" at {self.frequency_hz:.3f} Hz" if self.kind == "flutter" else ""
         if self.parameter == "U":
             verb = "onset" if self.direction > 0 else "end"
-            return f"{self.kind} {verb} at {self.U:.4f} m/s{f} ({self.mode} mode)"
+            return f"{self.kind} {verb} at {self.U:.4f} m/s{f} ({self._share()})"
         verb = "lost" if self.direction > 0 else "regained"
         unit = f" {self.unit}" if self.unit else ""
         return (
             f"stability {verb} at {self.parameter} = {self.value:.6g}{unit} "
-            f"({self.kind}{f}, {self.mode} mode)"
+            f"({self.kind}{f}, {self._share()})"
+        )
+
+    def to_dict(self) -> dict:
+        """JSON data with the units in the keys (the eigenvector left out)."""
+        part = None if self.participation is None else dict(self.participation)
+        return to_jsonable(
+            {
+                unit_key(self.parameter, self.unit): self.value,
+                "kind": self.kind,
+                "direction": self.direction,
+                "frequency_Hz": self.frequency_hz,
+                "mode": self.mode,
+                "participation": part,
+                "eigenvalue_1_s": complex(self.eigenvalue),
+                "branch": self.branch,
+                "resolved": self.resolved,
+            }
         )
 
 
@@ -103,210 +170,17 @@ class StableInterval(ResultMixin):
         hi = f"{self.hi:.3f}" if self.upper else f">={self.hi:.3f}"
         return f"[{lo}, {hi}]"
 
-
-@dataclass
-class StabilityResult(ResultMixin):
-    """Outcome of :func:`continuation` (and so of ``stability`` and the gain locus).
-
-    Attributes
-    ----------
-    label : str
-    values : ndarray, shape (k,)
-        Parameter values evaluated (starting grid and subdivisions); also :attr:`U`.
-    eigenvalues : ndarray, shape (k, n)
-        Eigenvalue branches ``λ_j(p)`` [1/s], each followed by MAC.
-    modes : ndarray of str, shape (k, n)
-        Dominant group of each eigenvalue.
-    crossings : list of Crossing
-        Every stability change of every branch, sorted by value.
-    stable_intervals : list of StableInterval
-    unstable_at_start : list of (kind, mode, eigenvalue)
-        Modes already unstable at the lowest value, with their type.
-    divergence_static, reversal : float or None
-        Static divergence (rigid section) and control reversal speeds from the closed
-        forms of docs/theory.md §5 [m/s] (speed sweeps of models that have them).
-    U_range : (float, float)
-        The range asked for.
-    parameter, unit : str
-    state_names : tuple of str
-        Names of the rows of the crossings' eigenvectors.
-    evaluations : int
-        Parameter values at which eigenpairs were computed (grid, subdivision, Newton).
-
-    Notes
-    -----
-    Queries for a crossing (:meth:`first`, :attr:`flutter`, :attr:`divergence`) return
-    ``None`` when there is none; queries for a limit value (:attr:`upper_limit`,
-    :attr:`lower_limit`) return ``nan`` when there is none, so that they fill arrays.
-    """
-
-    label: str
-    values: np.ndarray
-    eigenvalues: np.ndarray
-    modes: np.ndarray
-    crossings: list
-    stable_intervals: list
-    unstable_at_start: list
-    divergence_static: float | None = None
-    reversal: float | None = None
-    U_range: tuple = (None, None)
-    parameter: str = "U"
-    unit: str = "m/s"
-    state_names: tuple = ()
-    evaluations: int = 0
-
-    # ----------------------------------------------------------------- derived data
-    @property
-    def U(self) -> np.ndarray:
-        """The parameter values (speeds of a speed sweep)."""
-        return self.values
-
-    @property
-    def frequency(self) -> np.ndarray:
-        """``Im λ`` [rad/s] of every branch."""
-        return self.eigenvalues.imag
-
-    @property
-    def delta(self) -> np.ndarray:
-        """The paper's damping measure ``δ = -Re λ / Im λ`` (``inf`` for real λ)."""
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return -self.eigenvalues.real / self.eigenvalues.imag
-
-    @property
-    def zeta(self) -> np.ndarray:
-        """Damping ratio ``ζ = -Re λ / |λ|``."""
-        return -self.eigenvalues.real / np.abs(self.eigenvalues)
-
-    # ----------------------------------------------------------------- queries
-    def first(self, kind, direction=1) -> Crossing | None:
-        """The lowest crossing of ``kind`` with ``direction``, or ``None``.
-
-        Parameters
-        ----------
-        kind : str
-            ``'flutter'``, ``'divergence'`` or ``'singular'``.
-        direction : int
-            ``+1`` (stability lost) or ``-1`` (regained).
-        """
-        return first_crossing(self.crossings, kind, direction)
-
-    @property
-    def flutter(self) -> Crossing | None:
-        """The lowest flutter onset, or ``None``."""
-        return self.first("flutter")
-
-    @property
-    def divergence(self) -> Crossing | None:
-        """The lowest divergence onset (also inside an unstable region), or ``None``."""
-        return self.first("divergence")
-
-    @property
-    def flutter_speed(self) -> float | None:
-        c = self.flutter
-        return None if c is None else c.value
-
-    @property
-    def divergence_speed(self) -> float | None:
-        c = self.divergence
-        return None if c is None else c.value
-
-    @property
-    def stable_at_start(self) -> bool:
-        return not self.unstable_at_start
-
-    @property
-    def upper_limit(self) -> float:
-        """Upper end of the lowest stable interval: the stability limit.
-
-        ``nan`` if never stable in the range, or stable up to its end.
-        """
-        return upper_limit(self.stable_intervals)
-
-    @property
-    def lower_limit(self) -> float:
-        """Lower end of the lowest stable interval when unstable below it, else ``nan``."""
-        return lower_limit(self.stable_intervals)
-
-    @property
-    def critical_speed(self) -> float | None:
-        """Upper end of the stable interval that starts at the lowest value.
-
-        ``None`` if unstable at the lowest value, or stable over the whole range.
-        """
-        if not self.stable_intervals or self.unstable_at_start:
-            return None
-        first = self.stable_intervals[0]
-        return None if first.upper is None else first.hi
-
-    def branch_intervals(self, branch) -> list:
-        """``[(lo, hi), ...]``: where branch ``branch`` alone has ``Re λ > 0``.
-
-        Parameters
-        ----------
-        branch : int
-            Column of :attr:`eigenvalues`.
-        """
-        lo = self.values[0] if unstable(self.eigenvalues[0, branch]) else None
-        out = []
-        for c in self.crossings:
-            if c.branch != branch or c.kind == "singular":
-                continue
-            if c.direction > 0 and lo is None:
-                lo = c.value
-            elif c.direction < 0 and lo is not None:
-                out.append((float(lo), float(c.value)))
-                lo = None
-        if lo is not None:
-            out.append((float(lo), float(self.values[-1])))
-        return out
-
-    # ----------------------------------------------------------------- output
     def to_dict(self) -> dict:
-        d = super().to_dict()
-        d["modes"] = [[str(m) for m in row] for row in np.asarray(self.modes).tolist()]
-        return d
-
-    def summary(self) -> str:
-        unit = f" {self.unit}" if self.unit else ""
-        lo, hi = self.U_range
-        lines = [
-            f"{self.label}: {self.parameter}{'0' * (self.parameter == 'U')} = {lo:g} .. {hi:g}{unit}"
-        ]
-        if self.unstable_at_start:
-            lines.append(
-                "  unstable at the lowest value: "
-                + ", ".join(
-                    f"{k} ({m} mode, λ = {lam:.3g})" for k, m, lam in self.unstable_at_start
-                )
-            )
-        ivs = ", ".join(str(i) for i in self.stable_intervals) or "none"
-        lines.append(f"  stable intervals [{self.unit or '-'}]: {ivs}")
-        for c in self.crossings:
-            lines.append("  " + c.describe() + ("" if c.resolved else "  (UNRESOLVED)"))
-        if self.divergence_static is not None:
-            lines.append(f"  static divergence (rigid section) {self.divergence_static:.4f} m/s")
-        if self.reversal is not None:
-            lines.append(f"  control reversal {self.reversal:.4f} m/s")
-        return "\n".join(lines)
-
-    __str__ = summary
-
-    def plot(self, axes=None, hide_wake=True):
-        """Frequency and damping of every mode against the parameter, boundaries marked.
-
-        Parameters
-        ----------
-        axes : pair of matplotlib axes, optional
-        hide_wake : bool
-            Leave out branches that are real and wake-dominated at every value.
-
-        Returns
-        -------
-        axes : ndarray of two matplotlib axes
-        """
-        from ...plotting import plot_stability
-
-        return plot_stability(self, axes=axes, hide_wake=hide_wake)
+        """JSON data with the units in the keys (``None`` ends: the end of the range)."""
+        end = self.lower or self.upper
+        p, u = (end.parameter, end.unit) if end is not None else ("U", "m/s")
+        return {
+            unit_key("lo", u): to_jsonable(self.lo),
+            unit_key("hi", u): to_jsonable(self.hi),
+            "parameter": p,
+            "lower": None if self.lower is None else self.lower.to_dict(),
+            "upper": None if self.upper is None else self.upper.to_dict(),
+        }
 
 
 # ============================================================================ queries
@@ -352,3 +226,266 @@ def lower_limit(intervals) -> float:
         return math.nan
     iv = intervals[0]
     return iv.lo if iv.lower is not None else math.nan
+
+
+class LimitQueries:
+    """The queries of a result holding ``crossings``, ``stable_intervals`` and
+    ``unstable_at_start``: one implementation (:func:`first_crossing`,
+    :func:`upper_limit`, :func:`lower_limit`) for every such result.
+
+    Queries for a crossing return ``None`` when there is none; queries for a limit value
+    return ``nan`` when there is none, so that they fill arrays.
+    """
+
+    __slots__ = ()
+
+    def first(self, kind, direction=1) -> Crossing | None:
+        """The lowest crossing of ``kind`` with ``direction``, or ``None``.
+
+        Parameters
+        ----------
+        kind : str
+            ``'flutter'``, ``'divergence'`` or ``'singular'``.
+        direction : int
+            ``+1`` (stability lost) or ``-1`` (regained).
+        """
+        return first_crossing(self.crossings, kind, direction)
+
+    @property
+    def flutter(self) -> Crossing | None:
+        """The lowest flutter onset, or ``None``."""
+        return self.first("flutter")
+
+    @property
+    def divergence(self) -> Crossing | None:
+        """The lowest divergence onset (also inside an unstable region), or ``None``."""
+        return self.first("divergence")
+
+    @property
+    def stable_at_start(self) -> bool:
+        """Whether every mode is stable at the lowest value."""
+        return not self.unstable_at_start
+
+    @property
+    def upper_limit(self) -> float:
+        """Upper end of the lowest stable interval: the stability limit.
+
+        ``nan`` if never stable in the range, or stable up to its end.
+        """
+        return upper_limit(self.stable_intervals)
+
+    @property
+    def lower_limit(self) -> float:
+        """Lower end of the lowest stable interval when unstable below it, else ``nan``."""
+        return lower_limit(self.stable_intervals)
+
+
+@dataclass
+class ContinuationResult(LimitQueries, ResultMixin):
+    """Outcome of :func:`continuation` over any parameter (the gain of a root locus, ...).
+
+    The speed analysis extends it
+    (:class:`~aeroservo.analysis.stability.StabilityResult`).
+
+    Attributes
+    ----------
+    label : str
+    values : ndarray, shape (k,)
+        Parameter values evaluated (starting grid and subdivisions).
+    eigenvalues : ndarray, shape (k, n)
+        Eigenvalue branches ``λ_j(p)`` [1/s], each followed by MAC.
+    modes : ndarray of str, shape (k, n)
+        Dominant group of each eigenvalue at each value.
+    crossings : list of Crossing
+        Every stability change of every branch, sorted by value.
+    stable_intervals : list of StableInterval
+    unstable_at_start : list of (kind, mode, eigenvalue)
+        Modes already unstable at the lowest value, with their type and branch name.
+    value_range : (float, float)
+        The range asked for.
+    parameter, unit : str
+        Name and unit of the parameter (``'k'``, ``''``; ``'U'``, ``'m/s'``).
+    state_names : tuple of str
+        Names of the rows of the crossings' eigenvectors.
+    evaluations : int
+        Parameter values at which eigenpairs were computed (grid, subdivision, Newton).
+    branch_names : tuple of str
+        The identity of each branch where it starts (its dominant group at the lowest
+        value, or the uncoupled mode it continues, as the analysis knows it); the
+        crossings' :attr:`Crossing.mode`.
+    """
+
+    label: str
+    values: np.ndarray
+    eigenvalues: np.ndarray
+    modes: np.ndarray
+    crossings: list
+    stable_intervals: list
+    unstable_at_start: list
+    value_range: tuple = (None, None)
+    parameter: str = "U"
+    unit: str = "m/s"
+    state_names: tuple = ()
+    evaluations: int = 0
+    branch_names: tuple = ()
+
+    # ----------------------------------------------------------------- derived data
+    @property
+    def U(self) -> np.ndarray:
+        """The parameter values (:attr:`values`; the speeds of a speed sweep)."""
+        return self.values
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """``Im λ`` [rad/s] of every branch."""
+        return self.eigenvalues.imag
+
+    @property
+    def delta(self) -> np.ndarray:
+        """The paper's damping measure ``δ = -Re λ / Im λ`` (``inf`` for real λ)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return -self.eigenvalues.real / self.eigenvalues.imag
+
+    @property
+    def zeta(self) -> np.ndarray:
+        """Damping ratio ``ζ = -Re λ / |λ|``."""
+        return -self.eigenvalues.real / np.abs(self.eigenvalues)
+
+    @property
+    def critical_value(self) -> float | None:
+        """Upper end of the stable interval that starts at the lowest value.
+
+        ``None`` if unstable at the lowest value, or stable over the whole range.
+        """
+        if not self.stable_intervals or self.unstable_at_start:
+            return None
+        first = self.stable_intervals[0]
+        return None if first.upper is None else first.hi
+
+    def branch_intervals(self, branch) -> list:
+        """``[(lo, hi), ...]``: where branch ``branch`` alone has ``Re λ > 0``.
+
+        Parameters
+        ----------
+        branch : int
+            Column of :attr:`eigenvalues`.
+        """
+        lo = self.values[0] if unstable(self.eigenvalues[0, branch]) else None
+        out = []
+        for c in self.crossings:
+            if c.branch != branch or c.kind == "singular":
+                continue
+            if c.direction > 0 and lo is None:
+                lo = c.value
+            elif c.direction < 0 and lo is not None:
+                out.append((float(lo), float(c.value)))
+                lo = None
+        if lo is not None:
+            out.append((float(lo), float(self.values[-1])))
+        return out
+
+    def rename_branches(self, names) -> None:
+        """Give the branches new names (:attr:`branch_names`), in place: the crossings'
+        and intervals' :attr:`Crossing.mode` and :attr:`unstable_at_start` follow.
+
+        Parameters
+        ----------
+        names : sequence of str
+            One per branch (column of :attr:`eigenvalues`).
+        """
+        names = tuple(str(n) for n in names)
+        if len(names) != self.eigenvalues.shape[1]:
+            raise ValueError(f"{len(names)} names for {self.eigenvalues.shape[1]} branches")
+        new = {id(c): _renamed(c, names) for c in self.crossings}
+        self.crossings[:] = [new[id(c)] for c in self.crossings]
+        self.stable_intervals[:] = [
+            StableInterval(
+                iv.lo,
+                iv.hi,
+                None if iv.lower is None else new.get(id(iv.lower), iv.lower),
+                None if iv.upper is None else new.get(id(iv.upper), iv.upper),
+            )
+            for iv in self.stable_intervals
+        ]
+        self.branch_names = names
+
+    # ----------------------------------------------------------------- output
+    def _key(self, name) -> str:
+        return unit_key(name, self.unit)
+
+    def to_dict(self) -> dict:
+        """JSON data with the units in the keys: the values, branches and answers."""
+        p = self.parameter
+        return to_jsonable(
+            {
+                "label": self.label,
+                "parameter": p,
+                "unit": self.unit,
+                self._key(f"{p}_range"): list(self.value_range),
+                self._key(p): self.values,
+                "eigenvalues_1_s": self.eigenvalues,
+                "modes": [[str(m) for m in row] for row in np.asarray(self.modes).tolist()],
+                "branch_names": list(self.branch_names),
+                "crossings": [c.to_dict() for c in self.crossings],
+                "stable_intervals": [iv.to_dict() for iv in self.stable_intervals],
+                "unstable_at_start": [
+                    {"kind": k, "mode": m, "eigenvalue_1_s": complex(lam)}
+                    for k, m, lam in self.unstable_at_start
+                ],
+                self._key(f"upper_limit_{p}"): self.upper_limit,
+                self._key(f"lower_limit_{p}"): self.lower_limit,
+                "state_names": list(self.state_names),
+                "evaluations": self.evaluations,
+            }
+        )
+
+    def _table_rows(self) -> list:
+        return [c.to_dict() for c in self.crossings]
+
+    def _summary_lines(self) -> list:
+        unit = f" {self.unit}" if self.unit else ""
+        lo, hi = self.value_range
+        p0 = f"{self.parameter}{'0' * (self.parameter == 'U')}"
+        lines = [f"{self.label}: {p0} = {lo:g} .. {hi:g}{unit}"]
+        if self.unstable_at_start:
+            lines.append(
+                "  unstable at the lowest value: "
+                + ", ".join(
+                    f"{k} ({m} mode, λ = {lam:.3g})" for k, m, lam in self.unstable_at_start
+                )
+            )
+        ivs = ", ".join(str(i) for i in self.stable_intervals) or "none"
+        lines.append(f"  stable intervals [{self.unit or '-'}]: {ivs}")
+        for c in self.crossings:
+            lines.append("  " + c.describe() + ("" if c.resolved else "  (UNRESOLVED)"))
+        return lines
+
+    def summary(self) -> str:
+        return "\n".join(self._summary_lines())
+
+    def __str__(self) -> str:
+        return self.summary()
+
+    def plot(self, axes=None, hide_wake=True):
+        """Frequency and damping of every mode against the parameter, boundaries marked.
+
+        Parameters
+        ----------
+        axes : pair of matplotlib axes, optional
+        hide_wake : bool
+            Leave out branches that are real and wake-dominated at every value.
+
+        Returns
+        -------
+        axes : ndarray of two matplotlib axes
+        """
+        from ...plotting import plot_stability
+
+        return plot_stability(self, axes=axes, hide_wake=hide_wake)
+
+
+def _renamed(c, names):
+    """``c`` with :attr:`Crossing.mode` the name of its branch."""
+    from dataclasses import replace
+
+    return replace(c, mode=names[c.branch]) if names[c.branch] != c.mode else c
