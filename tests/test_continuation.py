@@ -327,20 +327,39 @@ def disagreements(model, n, dense=400):
 @pytest.mark.parametrize(
     "kinds, count", [((0, 1, 2), 40), ((3,), 12)], ids=["one-flap", "several-modes"]
 )
+@pytest.mark.filterwarnings("error")  # no warning of any kind (numpy's included)
 def test_random_models_agree_with_dense_counts(kinds, count):
     rng = np.random.default_rng(20100151)
-    bad, warned = 0, 0
+    bad = 0
     models = random_models(rng, count, kinds)
     for model in models:
-        with warnings.catch_warnings(record=True) as w:
-            warnings.simplefilter("always")
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
             bad += disagreements(model, int(rng.integers(5, 11))) > 0
-        warned += sum(issubclass(x.category, UnresolvedCrossingWarning) for x in w)
     assert bad == 0
-    assert warned == 0
     if kinds == (3,):  # the loop did see several modes and several loops
         assert all(m.nf >= 2 for m in models)
         assert any(isinstance(m.controller, tuple) and len(m.controller) >= 2 for m in models)
+
+
+@pytest.mark.filterwarnings("error")
+def test_inverse_form_keeps_complex_values_without_a_warning():
+    # the zero-lag Δp loop at ε = 0.8 from 0.5 m/s: at the lowest speed every eigenvalue of
+    # E⁻¹A is real and E is close to singular, and the inverse form's eigenvalues, complex,
+    # were stored into the real array (numpy's ComplexWarning, the imaginary part lost)
+    from aeroservo.analysis.stability import speed_problem
+
+    model = reference_model("dp_08")
+    r = stability(model, (0.5, 1000.0), 20)
+    prob = speed_problem(model)
+    (lam, _), *_ = cont.eigenvalues_with_rounding([prob], [0.5])
+    assert np.iscomplexobj(lam)
+    # the same limits as from a wider grid (independent of the grid, and so of the form
+    # the engine happened to take at the lowest speed)
+    r2 = stability(model, (0.5, 1000.0), 200)
+    assert [c.kind for c in r.crossings] == [c.kind for c in r2.crossings]
+    for a, b in zip(r.crossings, r2.crossings):
+        assert a.U == pytest.approx(b.U, rel=1e-8)
 
 
 def _near_singular_model():

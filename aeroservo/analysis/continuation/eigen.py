@@ -97,7 +97,7 @@ def _evaluate(requests):
             )
         bounds = np.cumsum([0] + [m.shape[0] for _, m, _ in members])
         member_rows = [(i, slice(lo, hi)) for (i, _, _), lo, hi in zip(members, bounds, bounds[1:])]
-        _near_singular(
+        lam, V, dl = _near_singular(
             [(requests[i].pts.problem, requests[i].p, sl) for i, sl in member_rows],
             lam,
             V,
@@ -152,24 +152,26 @@ def _median_rows(a):
 
 
 def _near_singular(members, lam, V, dl, forms=None):
-    """Replace, in place, the eigenpairs (and slopes) of the values where ``E`` is close
-    to singular (:data:`FAR_OUT_RATIO`) by those of the inverse form ``A⁻¹E``
-    (docs/theory.md §5.5): the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept
-    from it.  ``members``: ``(problem, its values, its rows of lam)`` of each problem.
+    """Replace the eigenpairs (and slopes) of the values where ``E`` is close to singular
+    (:data:`FAR_OUT_RATIO`) by those of the inverse form ``A⁻¹E`` (docs/theory.md §5.5):
+    the far-out eigenvalues, which ``E⁻¹A`` gets right, are kept from it.  ``members``:
+    ``(problem, its values, its rows of lam)`` of each problem.  Returns ``(lam, V, dl)``:
+    the arrays given, changed in place, or complex copies of them where the inverse form
+    has complex values and they were real (all eigenvalues of ``E⁻¹A`` real).
 
     ``forms``, if given, a pair ``(from_N, norm_N)`` of arrays ``(rows, n)`` of False and
     ``(rows,)`` of NaN, filled where an eigenvalue is taken from ``N = A⁻¹E`` (with the
     Frobenius norm of that ``N``): what the rounding of each eigenvalue is.
     """
     if not any(prob.inverse_form for prob, _, _ in members):
-        return
+        return lam, V, dl
     a = np.abs(lam)
     med = _median_rows(a)
     with np.errstate(invalid="ignore", divide="ignore"):
         far_out = a > FAR_OUT_RATIO * med[:, None]
     far = far_out.any(axis=1)
     if not far.any():
-        return
+        return lam, V, dl
     for prob, p, sl in members:
         rows = np.nonzero(far[sl])[0]
         if not prob.inverse_form or not rows.size:
@@ -200,9 +202,18 @@ def _near_singular(members, lam, V, dl, forms=None):
                 forms[0][j] = True
                 forms[0][j, mine] = False
                 forms[1][j] = nN[k]
+        lam, V = _room_for(lam, lq), _room_for(V, Vq)
         lam[at], V[at] = lq, Vq
         if dl is not None:
+            dl = _room_for(dl, dq)
             dl[at] = dq
+    return lam, V, dl
+
+
+def _room_for(a, b):
+    """``a``, or a complex copy of it if ``b`` is complex and ``a`` real (so that ``b``
+    can be stored into it without losing its imaginary part)."""
+    return a.astype(complex) if np.iscomplexobj(b) and not np.iscomplexobj(a) else a
 
 
 def _inverse_form(problem, q, derivatives):
@@ -256,7 +267,7 @@ def eigenvalues_with_rounding(problems, values):
         from_N = np.zeros(lam.shape, dtype=bool)
         norm_N = np.full(len(idx), np.nan)
         members = [(problems[i], q[i], slice(k, k + 1)) for k, i in enumerate(idx)]
-        _near_singular(members, lam, V, None, forms=(from_N, norm_N))
+        lam, V, _ = _near_singular(members, lam, V, None, forms=(from_N, norm_N))
         noise = np.repeat(eps * np.linalg.norm(M, axis=(1, 2))[:, None], lam.shape[1], axis=1)
         with np.errstate(over="ignore", invalid="ignore"):
             noise = np.where(from_N, eps * norm_N[:, None] * np.abs(lam) ** 2, noise)
