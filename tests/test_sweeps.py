@@ -319,3 +319,31 @@ def test_set_parameter_on_one_of_several_modes_controllers_and_lags():
     ]:
         with pytest.raises(ValueError, match=match):
             set_parameter(m, path, 1.0)
+
+
+# ------------------------------------------------------------------ a value that fails
+@pytest.mark.filterwarnings("ignore::aeroservo.errors.DegenerateModelWarning")
+def test_a_failing_value_is_named_with_its_cause():
+    base = reference_model("aoa_le")
+    # A_alpha = 1e12: E⁻¹A has entries ~1e19 (the flap row), so the sign of Re λ is
+    # below rounding at every speed: the sweep says which value and why, not "U_min"
+    with pytest.raises(ValueError) as err:
+        sweep(base, {"controller.A_alpha": [1.0, 1e12]}, n=8, n_jobs=1, quiet=True)
+    msg = str(err.value)
+    assert "controller.A_alpha = 1e+12" in msg and "configuration 'model'" in msg
+    assert "no speed range helps" in msg and "'beta_dot'" in msg
+    assert "choose a larger U_min" not in msg
+    # a value the model refuses: named as well
+    with pytest.raises(ValueError, match=r"flap\.omega_fl = -5.*omega_fl"):
+        sweep(base, {"flap.omega_fl": [300.0, -5.0]}, n=8, n_jobs=1, quiet=True)
+
+
+@pytest.mark.filterwarnings("ignore::aeroservo.errors.DegenerateModelWarning")
+def test_extreme_sensor_position_is_named_as_the_cause():
+    from aeroservo.model.controllers import AngleOfAttack
+
+    m = reference_model("aoa_le").replace(controller=AngleOfAttack(A_alpha=1.0, eps_ctrl=-1e9))
+    for U_range in ((1.0, 300.0), (100.0, 300.0)):  # raising U_min does not help
+        with pytest.raises(ValueError, match="no speed range helps") as err:
+            stability(m, U_range, 20)
+        assert "sensor position" in str(err.value)

@@ -282,8 +282,19 @@ def _well_conditioned_E(pencil):
 ROUNDING_MARGIN = 1.0
 
 
-def _check_resolvable(model, U_min, lowest):
-    """Refuse a lowest speed where the sign of ``Re λ`` is below rounding.
+def _unresolved(lowest):
+    """Index of the eigenvalue whose ``Re λ`` is the smallest of those below rounding
+    (``lowest``: eigenvalues and their rounding at one speed), or None."""
+    lam, noise = lowest
+    noise = ROUNDING_MARGIN * noise
+    bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
+    if not bad.any():
+        return None
+    return int(np.nonzero(bad)[0][np.argmin(np.abs(lam.real[bad]))])
+
+
+def _check_resolvable(model, U_range, lowest, problem):
+    """Refuse a range where the sign of ``Re λ`` is below rounding, naming the cause.
 
     The aerodynamic damping of the structural modes vanishes with ``U0`` while terms like
     the AoA sensor's ``ẏ/U0`` grow, so below some speed every ``Re λ`` of a lightly damped
@@ -292,19 +303,49 @@ def _check_resolvable(model, U_min, lowest):
     ``U_min``: ``eps ‖E⁻¹A‖``, or, for the eigenvalues it takes from the inverse form
     ``N = A⁻¹E`` where ``E`` is close to singular (docs/theory.md §5.5), ``eps ‖N‖ |λ|²``.
     ``lowest``: ``(eigenvalues, their rounding)`` at ``U_min``
-    (:func:`~aeroservo.analysis.continuation.eigenvalues_with_rounding`).
+    (:func:`~aeroservo.analysis.continuation.eigenvalues_with_rounding`).  Where the sign
+    is below rounding at ``U_max`` too, a larger ``U_min`` cannot help: the cause is an
+    extreme entry of the model's matrices (a controller's gain or sensor position), and
+    the message names the state it drives.
     """
-    lam, noise = lowest
-    noise = ROUNDING_MARGIN * noise
-    bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
-    if bad.any():
-        j = np.nonzero(bad)[0][np.argmin(np.abs(lam.real[bad]))]
+    j = _unresolved(lowest)
+    if j is None:
+        return
+    U_min, U_max = U_range
+    lam, noise = lowest[0][j], ROUNDING_MARGIN * lowest[1][j]
+    (top,) = eigenvalues_with_rounding([problem], [U_max])
+    if _unresolved(top) is None:
         raise ValueError(
             f"U_min={U_min!r} m/s is too low for {model.label!r}: the real parts of its "
-            f"eigenvalues there ({abs(lam[j].real):.3g} 1/s) are below the "
-            f"rounding of the eigenproblem ({noise[j]:.3g} 1/s), so their sign has no "
-            "meaning; choose a larger U_min"
+            f"eigenvalues there ({abs(lam.real):.3g} 1/s) are below the rounding of the "
+            f"eigenproblem ({noise:.3g} 1/s), so their sign has no meaning; choose a larger "
+            "U_min"
         )
+    raise ValueError(
+        f"{model.label!r}: the real parts of its eigenvalues are below the rounding of the "
+        f"eigenproblem at U_min={U_min!r} m/s ({abs(lam.real):.3g} < {noise:.3g} 1/s) and "
+        f"at U_max={U_max!r} m/s as well, so no speed range helps; "
+        f"{_extreme_entry(model, U_min)}"
+    )
+
+
+def _extreme_entry(model, U):
+    """Which state's row of ``E⁻¹A`` (at speed ``U``) is extreme, in words."""
+    E, A = model.descriptor(np.array([float(U)]))[:2]
+    with np.errstate(all="ignore"):
+        try:
+            rows = np.abs(np.linalg.solve(E[0], A[0])).max(axis=1)
+        except np.linalg.LinAlgError:
+            rows = np.abs(A[0]).max(axis=1)
+    rows = np.where(np.isfinite(rows), rows, np.inf)
+    i = int(np.argmax(rows))
+    typical = float(np.median(rows[rows > 0])) if np.any(rows > 0) else 1.0
+    name, group = list(model.state_names)[i], list(model.state_groups)[i]
+    return (
+        f"the cause is the model: its matrix E⁻¹A has entries up to {rows[i]:.3g} in the row "
+        f"of state {name!r} ({group}), {rows[i] / typical:.3g} times the typical row; check "
+        f"the extreme values of what drives it (a controller's gain or sensor position)"
+    )
 
 
 def _speed_grid(U_range, n, speeds):
@@ -414,10 +455,10 @@ def stability_many(
     prefetch_speed_reasons(models, ranges)
     problems = [speed_problem(m) for m in models]
     lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
-    for model, rng, low in zip(models, ranges, lowest):
+    for model, rng, low, problem in zip(models, ranges, lowest, problems):
         if isinstance(model, Model):  # say where the theory has no meaning (§5)
             warn_degeneracies(model, rng, stacklevel=stacklevel)
-        _check_resolvable(model, rng[0], low)
+        _check_resolvable(model, rng, low, problem)
     results = continuation_many(
         problems,
         grids,

@@ -230,9 +230,30 @@ def analyse(models, U_range=(1.0, 300.0), n=DEFAULT_N, *, speeds=None, xtol_rel=
     return out
 
 
+class _PointError(ValueError):
+    """The analysis of model ``index`` of a batch failed with ``message`` (pickles, so
+    that a worker process can report which one)."""
+
+    def __init__(self, index, message):
+        super().__init__(index, message)
+        self.index, self.message = index, message
+
+
 def _work(models, U, xtol_rel):
-    """Worker entry point (module level, so it pickles by reference)."""
-    return analyse(models, speeds=U, xtol_rel=xtol_rel)
+    """Worker entry point (module level, so it pickles by reference).
+
+    If the batch fails, the models are analysed one by one to find the first that fails:
+    a :class:`_PointError` with its index and the cause.
+    """
+    try:
+        return analyse(models, speeds=U, xtol_rel=xtol_rel)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        for i, m in enumerate(models):
+            try:
+                analyse([m], speeds=U, xtol_rel=xtol_rel)
+            except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+                raise _PointError(i, str(exc)) from None
+        raise
 
 
 def _one_thread():
@@ -648,16 +669,26 @@ class SweepResult(ResultMixin):
 
 
 # ============================================================================ sweep
-def _models_for(spec, names, combos):
-    """Build one model per parameter combination from a Model or a callable."""
+def _point_name(configuration, names, vals) -> str:
+    """``"configuration 'x' at flap.omega_fl = 300"``: one point of a sweep in words."""
+    at = ", ".join(f"{n} = {float(v):g}" for n, v in zip(names, vals))
+    return f"configuration {configuration!r} at {at}"
+
+
+def _models_for(spec, names, combos, configuration="model"):
+    """Build one model per parameter combination from a Model or a callable; a value
+    the model refuses is named in the error (parameter, value, cause)."""
     out = []
     for vals in combos:
-        if callable(spec) and not dataclasses.is_dataclass(spec):
-            mdl = spec(*vals)
-        else:
-            mdl = spec
-            for name, v in zip(names, vals):
-                mdl = set_parameter(mdl, name, v)
+        try:
+            if callable(spec) and not dataclasses.is_dataclass(spec):
+                mdl = spec(*vals)
+            else:
+                mdl = spec
+                for name, v in zip(names, vals):
+                    mdl = set_parameter(mdl, name, v)
+        except (ValueError, TypeError) as exc:
+            raise type(exc)(f"sweep, {_point_name(configuration, names, vals)}: {exc}") from exc
         out.append(mdl)
     return out
 
@@ -692,11 +723,11 @@ def _run(models, U, xtol_rel, n_jobs, client, quiet, label):
         if client is not None:
             futures = [client.submit(_work, ch, U, xtol_rel, pure=False) for ch in chunks]
             for q, fut in enumerate(futures):
-                results[q] = fut.result()
+                results[q] = _chunk_result(fut.result, chunks, q)
                 bar.update(len(chunks[q]))
         elif n_jobs == 1 or nm < SERIAL_BELOW:
             for q, ch in enumerate(chunks):
-                results[q] = _work(ch, U, xtol_rel)
+                results[q] = _chunk_result(lambda c=ch: _work(c, U, xtol_rel), chunks, q)
                 bar.update(len(ch))
         else:
             # Balance: at least one chunk per worker, at most CHUNK models per chunk.
@@ -707,9 +738,17 @@ def _run(models, U, xtol_rel, n_jobs, client, quiet, label):
             futs = {pool.submit(_work, ch, U, xtol_rel): q for q, ch in enumerate(chunks)}
             for fut in as_completed(futs):
                 q = futs[fut]
-                results[q] = fut.result()
+                results[q] = _chunk_result(fut.result, chunks, q)
                 bar.update(len(chunks[q]))
     return [r for res in results for r in res]
+
+
+def _chunk_result(get, chunks, q):
+    """``get()``, a chunk's results; its :class:`_PointError` indexed in the whole run."""
+    try:
+        return get()
+    except _PointError as exc:
+        raise _PointError(sum(len(c) for c in chunks[:q]) + exc.index, exc.message) from None
 
 
 _POOLS = {}
@@ -800,11 +839,15 @@ def sweep(
     tol = _tolerance(xtol_rel, xtol, U[-1])
     models, keys = [], []
     for c in cfgs:
-        built = _models_for(specs[c], names, combos)
+        built = _models_for(specs[c], names, combos, c)
         models += built
         keys += [(c, tuple(float(v) for v in vals)) for vals in combos]
     t1 = time.perf_counter()
-    res = _run(models, U, tol, int(n_jobs), client, quiet, title or "sweep")
+    try:
+        res = _run(models, U, tol, int(n_jobs), client, quiet, title or "sweep")
+    except _PointError as exc:
+        c, vals = keys[exc.index]
+        raise ValueError(f"sweep, {_point_name(c, names, vals)}: {exc.message}") from None
     t2 = time.perf_counter()
     points = [SweepPoint(c, vals, *r) for (c, vals), r in zip(keys, res)]
     lab = {
