@@ -27,7 +27,7 @@ import time
 import numpy as np
 from _timing import best_of
 
-from aeroservo.analysis import continuation as C
+from aeroservo.analysis.continuation import cells, eigen
 from aeroservo.analysis.stability import speed_problem, stability
 from aeroservo.model.blocks import closed_loop
 from aeroservo.paper.reference import CONFIGURATIONS, reference_model
@@ -87,18 +87,20 @@ def breakdown(n):
     for name in CONFIGURATIONS:
         model = reference_model(name)
         prob = speed_problem(model)
-        pts = C._Points(prob)
+        pts = eigen._Points(prob)
         M, dM = prob.operator(U, True)
         lam, V = np.linalg.eig(M)
         w = pts.weights_at(U)
         W, _ = pts.weighted(V, w)
-        dl = C._dlam_grid(lam, V, dM)
+        dl = eigen._dlam_grid(lam, V, dM)
         f = floor(model, U)
         t_eig = best_of(lambda: np.linalg.eig(prob.operator(U, False)[0]))[0]
-        t_dl = best_of(lambda: C._dlam_grid(lam, V, prob.operator(U, True)[1]))[0]
+        t_dl = best_of(lambda: eigen._dlam_grid(lam, V, prob.operator(U, True)[1]))[0]
         t_w = best_of(lambda: pts.weighted(V, pts.weights_at(U)))[0]
         t_j = best_of(
-            lambda: C._judge(None, U[:-1], U[1:], lam[:-1], lam[1:], W[:-1], W[1:], dl[:-1], dl[1:])
+            lambda: cells._judge(
+                None, U[:-1], U[1:], lam[:-1], lam[1:], W[:-1], W[1:], dl[:-1], dl[1:]
+            )
         )[0]
         total = best_of(lambda: stability(model, U_RANGE, n))[0]
         rest = total - t_eig - t_dl - t_w - t_j
@@ -119,7 +121,7 @@ def bound(n):
         def minimal():
             M, dM = prob.operator(U, True)
             lam, V = np.linalg.eig(M)
-            C._dlam_grid(lam, V, dM)
+            eigen._dlam_grid(lam, V, dM)
             G = np.matmul(np.swapaxes(V[:-1].conj(), 1, 2), V[1:])
             return G.real**2 + G.imag**2
 

@@ -181,9 +181,9 @@ MATCH_FACTOR = 2.0
 
 
 def _branch_names(model, res) -> list:
-    """The identity of each branch at the lowest speed: the uncoupled structural mode it
-    continues (one-to-one by frequency, the dominant group there breaking ties), its
-    conjugate's name, or its dominant group there."""
+    """The identity of each branch at the lowest speed (docs/theory.md §5.4): the
+    uncoupled structural mode it continues (one-to-one by frequency, the dominant group
+    there breaking ties), its conjugate's name, or its dominant group there."""
     nq = len(model.dof_names)
     groups = list(model.state_groups)[nq : 2 * nq]
     names = [str(m) for m in res.modes[0]]

@@ -281,7 +281,8 @@ def _evaluate_iterates(problem, pts, live, x):
 
 
 def _participation(pts, w):
-    """``{group: fraction}`` of the weighted energy ``|w|²`` of one weighted eigenvector."""
+    """``{group: fraction}`` of the weighted energy ``|w|²`` of one weighted eigenvector
+    (docs/theory.md T.121)."""
     e = (w.real**2 + w.imag**2) @ pts.G
     tot = float(e.sum())
     e = e / tot if tot > 0 else e
