@@ -35,7 +35,6 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from .._checks import check_speed_range
 from .._io import to_jsonable
@@ -180,6 +179,18 @@ def uncoupled_frequencies(model, U) -> np.ndarray:
 MATCH_FACTOR = 2.0
 
 
+def _cheapest_first(cost):
+    """A one-to-one assignment of rows to columns, the cheapest finite pairs first."""
+    used_r, used_c, out = set(), set(), []
+    for k in np.argsort(cost, axis=None, kind="stable"):
+        i, j = divmod(int(k), cost.shape[1])
+        if np.isfinite(cost[i, j]) and i not in used_r and j not in used_c:
+            used_r.add(i)
+            used_c.add(j)
+            out.append((i, j))
+    return out
+
+
 def _branch_names(model, res) -> list:
     """The identity of each branch at the lowest speed (docs/theory.md §5.4): the
     uncoupled structural mode it continues (one-to-one by frequency, the dominant group
@@ -195,9 +206,8 @@ def _branch_names(model, res) -> list:
         with np.errstate(divide="ignore"):
             dist = np.abs(np.log(np.abs(lam0[upper])[None, :] / omega[dofs, None]))
         other = np.array([[names[j] != groups[i] for j in upper] for i in dofs])
-        cost = dist + 0.5 * other
-        rows, cols = linear_sum_assignment(np.where(np.isfinite(cost), cost, 1e300))
-        for i, j in zip(rows, cols):
+        cost = np.where(np.isfinite(dist), dist + 0.5 * other, np.inf)
+        for i, j in _cheapest_first(cost):
             if dist[i, j] <= math.log(MATCH_FACTOR):
                 names[upper[j]] = groups[dofs[i]]
     for j in np.nonzero(lam0.imag < -1e-9 * (np.abs(lam0) + 1))[0]:
