@@ -42,11 +42,9 @@ from .continuation import (
     DEFAULT_N,
     XTOL_REL,
     Crossing,
+    LimitQueries,
     StableInterval,
     check_xtol_rel,
-    first_crossing,
-    lower_limit,
-    upper_limit,
 )
 from .stability import _speed_grid, stability_many
 
@@ -232,9 +230,30 @@ def analyse(models, U_range=(1.0, 300.0), n=DEFAULT_N, *, speeds=None, xtol_rel=
     return out
 
 
+class _PointError(ValueError):
+    """The analysis of model ``index`` of a batch failed with ``message`` (pickles, so
+    that a worker process can report which one)."""
+
+    def __init__(self, index, message):
+        super().__init__(index, message)
+        self.index, self.message = index, message
+
+
 def _work(models, U, xtol_rel):
-    """Worker entry point (module level, so it pickles by reference)."""
-    return analyse(models, speeds=U, xtol_rel=xtol_rel)
+    """Worker entry point (module level, so it pickles by reference).
+
+    If the batch fails, the models are analysed one by one to find the first that fails:
+    a :class:`_PointError` with its index and the cause.
+    """
+    try:
+        return analyse(models, speeds=U, xtol_rel=xtol_rel)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        for i, m in enumerate(models):
+            try:
+                analyse([m], speeds=U, xtol_rel=xtol_rel)
+            except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+                raise _PointError(i, str(exc)) from None
+        raise
 
 
 def _one_thread():
@@ -250,8 +269,12 @@ def _one_thread():
 
 # ============================================================================ results
 @dataclass(frozen=True)
-class SweepPoint(ResultMixin):
+class SweepPoint(LimitQueries, ResultMixin):
     """Stability of one configuration at one parameter value.
+
+    The queries (:meth:`first`, :attr:`upper_limit`, :attr:`lower_limit`, ...) are those
+    of every result (:class:`~aeroservo.analysis.continuation.LimitQueries`), over the
+    speed [m/s].
 
     Attributes
     ----------
@@ -268,36 +291,6 @@ class SweepPoint(ResultMixin):
     stable_intervals: tuple
     crossings: tuple
     unstable_at_start: tuple
-
-    def first(self, kind, direction=1):
-        """The lowest-speed crossing of ``kind`` with ``direction``, or ``None``.
-
-        Parameters
-        ----------
-        kind : str
-            ``'flutter'``, ``'divergence'`` or ``'singular'``.
-        direction : int
-            ``+1`` (stability lost) or ``-1`` (regained).
-        """
-        return first_crossing(self.crossings, kind, direction)
-
-    @property
-    def stable_at_start(self) -> bool:
-        return not self.unstable_at_start
-
-    @property
-    def upper_limit(self) -> float:
-        """Upper end of the lowest stable interval [m/s]: the stability limit.
-
-        ``nan`` if never stable in the sweep, or stable up to its highest speed (the
-        query of :attr:`StabilityResult.upper_limit`).
-        """
-        return upper_limit(self.stable_intervals)
-
-    @property
-    def lower_limit(self) -> float:
-        """Lower end of the lowest stable interval when unstable below it [m/s], else ``nan``."""
-        return lower_limit(self.stable_intervals)
 
 
 @dataclass
@@ -676,16 +669,26 @@ class SweepResult(ResultMixin):
 
 
 # ============================================================================ sweep
-def _models_for(spec, names, combos):
-    """Build one model per parameter combination from a Model or a callable."""
+def _point_name(configuration, names, vals) -> str:
+    """``"configuration 'x' at flap.omega_fl = 300"``: one point of a sweep in words."""
+    at = ", ".join(f"{n} = {float(v):g}" for n, v in zip(names, vals))
+    return f"configuration {configuration!r} at {at}"
+
+
+def _models_for(spec, names, combos, configuration="model"):
+    """Build one model per parameter combination from a Model or a callable; a value
+    the model refuses is named in the error (parameter, value, cause)."""
     out = []
     for vals in combos:
-        if callable(spec) and not dataclasses.is_dataclass(spec):
-            mdl = spec(*vals)
-        else:
-            mdl = spec
-            for name, v in zip(names, vals):
-                mdl = set_parameter(mdl, name, v)
+        try:
+            if callable(spec) and not dataclasses.is_dataclass(spec):
+                mdl = spec(*vals)
+            else:
+                mdl = spec
+                for name, v in zip(names, vals):
+                    mdl = set_parameter(mdl, name, v)
+        except (ValueError, TypeError) as exc:
+            raise type(exc)(f"sweep, {_point_name(configuration, names, vals)}: {exc}") from exc
         out.append(mdl)
     return out
 
@@ -720,11 +723,11 @@ def _run(models, U, xtol_rel, n_jobs, client, quiet, label):
         if client is not None:
             futures = [client.submit(_work, ch, U, xtol_rel, pure=False) for ch in chunks]
             for q, fut in enumerate(futures):
-                results[q] = fut.result()
+                results[q] = _chunk_result(fut.result, chunks, q)
                 bar.update(len(chunks[q]))
         elif n_jobs == 1 or nm < SERIAL_BELOW:
             for q, ch in enumerate(chunks):
-                results[q] = _work(ch, U, xtol_rel)
+                results[q] = _chunk_result(lambda c=ch: _work(c, U, xtol_rel), chunks, q)
                 bar.update(len(ch))
         else:
             # Balance: at least one chunk per worker, at most CHUNK models per chunk.
@@ -735,9 +738,17 @@ def _run(models, U, xtol_rel, n_jobs, client, quiet, label):
             futs = {pool.submit(_work, ch, U, xtol_rel): q for q, ch in enumerate(chunks)}
             for fut in as_completed(futs):
                 q = futs[fut]
-                results[q] = fut.result()
+                results[q] = _chunk_result(fut.result, chunks, q)
                 bar.update(len(chunks[q]))
     return [r for res in results for r in res]
+
+
+def _chunk_result(get, chunks, q):
+    """``get()``, a chunk's results; its :class:`_PointError` indexed in the whole run."""
+    try:
+        return get()
+    except _PointError as exc:
+        raise _PointError(sum(len(c) for c in chunks[:q]) + exc.index, exc.message) from None
 
 
 _POOLS = {}
@@ -828,11 +839,15 @@ def sweep(
     tol = _tolerance(xtol_rel, xtol, U[-1])
     models, keys = [], []
     for c in cfgs:
-        built = _models_for(specs[c], names, combos)
+        built = _models_for(specs[c], names, combos, c)
         models += built
         keys += [(c, tuple(float(v) for v in vals)) for vals in combos]
     t1 = time.perf_counter()
-    res = _run(models, U, tol, int(n_jobs), client, quiet, title or "sweep")
+    try:
+        res = _run(models, U, tol, int(n_jobs), client, quiet, title or "sweep")
+    except _PointError as exc:
+        c, vals = keys[exc.index]
+        raise ValueError(f"sweep, {_point_name(c, names, vals)}: {exc.message}") from None
     t2 = time.perf_counter()
     points = [SweepPoint(c, vals, *r) for (c, vals), r in zip(keys, res)]
     lab = {
