@@ -5,6 +5,10 @@ frequency-domain flutter equation (no lag states, no descriptor) are the flutter
 of the state-space stability sweep (to ~1e-9) for two- and three-flap sections; with
 Theodorsen's exact C(k) (Hankel functions), a rigid hinged flap reproduces the independent
 Theodorsen-Garrick determinant solution of ``aeroservo.paper.theodorsen`` to rounding.
+With controllers (each one's transfer at s = iω in D(s; U0), aeroservo.model.frequency_form)
+and the same rational C(k) as the lag states, the neutral points and divergence speeds
+are the state-space sweep's crossings, and D(λ; U0) is singular at every eigenvalue λ of the
+descriptor pencil (two formulations of the same equations).
 """
 
 import numpy as np
@@ -70,8 +74,80 @@ def test_theodorsen_function_and_aerodynamic_matrix():
     Q0 = aerodynamic_matrix(m, 1e-9, C=m.indicial)
     # steady lift per unit α: F = U0² Q q, L = 2πρ b U0² α
     assert Q0[0, 1].real == pytest.approx(2 * np.pi * m.section.rho * m.section.b, rel=1e-6)
-    with pytest.raises(ValueError, match="controller"):
-        frequency_flutter(reference_model("heave"))
+    with pytest.raises(ValueError, match="k_range"):
+        frequency_flutter(reference_model("heave"), k_range=(1.0, 0.5))
     with pytest.raises(TypeError, match="C="):
         aerodynamic_matrix(m, 0.1, C=3)
     assert cubic_flap(0.8).eps_hp == 0.8
+
+
+def _two_flap_file():
+    from aeroservo.model.sectionfile import example_path, load_case
+
+    return load_case(example_path("two_flap_modes")).model
+
+
+def _sweep_limits(m, U_max):
+    r = stability(m, (1.0, U_max), 300)
+    flutter = sorted(c.U for c in r.crossings if c.kind == "flutter")
+    div = sorted(c.U for c in r.crossings if c.kind == "divergence")
+    return flutter, div
+
+
+@pytest.mark.parametrize(
+    "case",
+    ["dp_08 Jones", "dp_08 Jones 10 ms lag", "dp_029 Jones", "two flaps (Δp + AoA)"],
+)
+def test_controlled_section_frequency_domain_equals_the_sweep(case):
+    """The frequency-domain solution with a Δp controller, the wake as Jones' two-lag C(k)
+    in both, against the state-space sweep (lag states, descriptor pencil) to 1e-9: flutter
+    points and divergence speeds."""
+    if case.startswith("two"):
+        m = _two_flap_file()
+    else:
+        name = case.split()[0]
+        th = 0.01 if "lag" in case else 0.0
+        m = reference_model(name, t_half=th).replace(indicial=JONES)
+    fd = frequency_flutter(m, C=m.indicial, k_range=(0.01, 100.0), n_k=1000, U_max=300.0)
+    flutter, div = _sweep_limits(m, 300.0)
+    got = [p.U for p in fd.points if p.U >= 1.0]
+    assert len(got) == len(flutter) >= 1
+    for a, b in zip(got, flutter):
+        assert a == pytest.approx(b, rel=1e-9)
+    assert len(fd.divergence) == len(div)
+    for a, b in zip(fd.divergence, div):
+        assert a == pytest.approx(b, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["heave", "aoa_le", "dp_029", "two"])
+def test_frequency_matrix_is_singular_at_the_descriptor_eigenvalues(name):
+    """D(λ; U0) with the model's own rational C(k) (continued to complex k = λb/(iU0)) is
+    singular at every structural eigenvalue λ of the descriptor pencil."""
+    from aeroservo.analysis.stability import eigenvalues
+    from aeroservo.model.frequency_form import FrequencyForm, section_frequency_matrix
+
+    m = _two_flap_file() if name == "two" else reference_model(name, t_half=0.005)
+    U = 70.0
+    lam = eigenvalues(m, U)[0]
+    form = FrequencyForm(m)
+    lam = lam[np.isfinite(lam) & (np.abs(lam) < 2e3)]
+    singular = 0
+    for x in lam:
+        D = form.matrix(U, x, C=m.indicial)
+        sv = np.linalg.svd(D, compute_uv=False)
+        singular += sv[-1] < 1e-10 * sv[0]
+    assert singular >= 2 * m.nq - 2  # the structural modes; lag/wake poles are not roots of D
+    D = section_frequency_matrix(m, U, 3j, C=m.indicial)
+    assert D.shape == (m.nq, m.nq) and np.allclose(D, form.matrix(U, 3j, C=m.indicial))
+    with pytest.raises(ValueError, match="U="):
+        section_frequency_matrix(m, -1.0, 3j)
+
+
+def test_divergence_of_the_uncontrolled_section_is_the_sweeps():
+    """det D(0; U0) = 0 against the sweep's divergence crossings for one and two flap
+    modes, with the exact C(k) (C(0) = 1 for every wake model)."""
+    for m in (reference_model("flap"), flap_and_tab(2)):
+        fd = frequency_flutter(m, n_k=50, U_max=300.0)
+        div = _sweep_limits(m, 300.0)[1]
+        assert len(div) == len(fd.divergence) >= 1
+        assert fd.divergence == pytest.approx(tuple(div), rel=1e-9)

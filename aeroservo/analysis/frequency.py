@@ -1,26 +1,29 @@
-"""Flutter in the frequency domain, for any flap shapes and any number of modes (docs/theory.md §13).
+"""Flutter and divergence in the frequency domain, with controllers (docs/theory.md §13).
 
-For harmonic motion ``q = q̂ e^{iωt}`` at reduced frequency ``k = ωb/U0`` the loads of
-docs/theory.md §3 with the wake written as the lift deficiency ``w_eff = C(k) w_3/4`` are
-``F = U0² Q(k) q̂`` with the aerodynamic matrix
+For motion ``q = q̂ e^{st}`` the section with its flap modes, built-in controllers and
+actuators is ``D(s; U0) q̂ = 0`` with the dynamic matrix of
+:mod:`aeroservo.model.frequency_form` (T.123): structure, the loads with the wake as the
+lift deficiency ``w_eff = C(k) w_3/4`` at ``k = s b/(i U0)``, each controller's gains times
+its sensors' frequency rows and the actuators' ``λ_j/(λ_j - s)``.  ``C(k)`` is
+Theodorsen's exact function ``H₁⁽²⁾(k) / (H₁⁽²⁾(k) + i H₀⁽²⁾(k))`` or the rational one of an
+:class:`~aeroservo.model.aerodynamics.IndicialSet`, ``1 - Σ A_i ik/(ik + b_i)`` (the same
+wake as the lag states of the time-domain model).  With the aerodynamic matrix (T.114)
 
     Q(k) = -(k/b)² N_acc + i(k/b) N_rate + N_disp + C(k) n_w (i(k/b) d_w + e_w)ᵀ
 
-(``N_acc, N_rate, N_disp, n_w, d_w, e_w`` the load coefficients,
-:func:`aeroservo.model.aerodynamics.load_coefficients`; generalized coordinates
-``[y, α, β_1..β_n]``).  ``C(k)`` is Theodorsen's exact function
-``H₁⁽²⁾(k) / (H₁⁽²⁾(k) + i H₀⁽²⁾(k))`` or the rational one of an
-:class:`~aeroservo.model.aerodynamics.IndicialSet`, ``1 - Σ A_i ik/(ik + b_i)`` (the same
-wake as the lag states of the time-domain model).  The flutter equation of the section with
-the flap actuators held (``β_ctrl = 0``) is, with ``p = iω`` and ``U0 = ωb/k``, the
-quadratic eigenproblem in ``p`` at fixed ``k``
+the loads are ``F = U0² Q(k) q̂`` on ``s = iω``.
 
-    [K_s + p C_s + p² (M_s + (b/k)² Q(k))] q̂ = 0,
-
-and a neutral point is a ``k`` where an eigenvalue ``p`` is purely imaginary with
-``ω = Im p > 0`` (the determinant method, generalized to damping and any number of DOF).
-The branches are followed over a grid in ``k`` and the sign changes of ``Re p`` refined by
-Brent's method.  Nothing of the state-space assembly (lag states, descriptor, pencil) is used.
+*Flutter.*  At a fixed ``k``, ``U0 = s b/(i k)`` makes every term ``s^a U0^m`` a power of
+``s`` and ``C(k)`` a constant: ``D`` times the actuators' denominators is a matrix
+polynomial in ``s`` (T.124), whose roots ``p`` (a companion linearization) are followed
+over a grid in ``k``; a neutral point is a ``k`` where a root is purely imaginary with
+``ω = Im p > 0`` (the determinant method, generalized to damping, controllers and any
+number of DOF; without controllers the quadratic eigenproblem
+``[K_s + p C_s + p² (M_s + (b/k)² Q(k))] q̂ = 0``).  The sign changes of ``Re p`` are
+refined by Brent's method and the point polished by Newton's method on the eigenvalue of
+``D(iω; U0)`` nearest zero.  *Divergence.*  ``det D(0; U0) = 0`` (``C(0) = 1``, no lag
+at ``s = 0``) is a polynomial eigenproblem in ``U0``.  Nothing of the state-space assembly
+(lag states, descriptor, pencil) is used.
 """
 
 from __future__ import annotations
@@ -30,11 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import brentq, linear_sum_assignment
-from scipy.special import hankel2
 
 from .._io import ResultMixin
-from ..model.aerodynamics import IndicialSet, load_coefficients
-from ..model.structure import structural_matrices
+from ..model.frequency_form import FrequencyForm, lift_deficiency, theodorsen_C
 
 __all__ = [
     "theodorsen_C",
@@ -43,34 +44,6 @@ __all__ = [
     "FrequencyFlutterResult",
     "frequency_flutter",
 ]
-
-
-def theodorsen_C(k):
-    """Theodorsen's function ``C(k) = H₁⁽²⁾(k) / (H₁⁽²⁾(k) + i H₀⁽²⁾(k))``, docs/theory.md (T.85).
-
-    Parameters
-    ----------
-    k : array_like
-        Reduced frequency ``k = ω b / U0``, > 0.
-
-    Returns
-    -------
-    numpy.ndarray of complex
-        ``C(k)``.
-    """
-    k = np.asarray(k, dtype=float)
-    h1, h0 = hankel2(1, k), hankel2(0, k)
-    return h1 / (h1 + 1j * h0)
-
-
-def _lift_deficiency(C):
-    if C is None or C == "theodorsen":
-        return theodorsen_C
-    if isinstance(C, IndicialSet):
-        return C.C
-    if callable(C):
-        return C
-    raise TypeError(f"C={C!r} must be None/'theodorsen', an IndicialSet or a callable C(k)")
 
 
 def aerodynamic_matrix(model, k, C=None):
@@ -85,8 +58,8 @@ def aerodynamic_matrix(model, k, C=None):
     C : None, 'theodorsen', IndicialSet or callable
         The lift deficiency function; default Theodorsen's exact one.
     """
-    lc = load_coefficients(model.section, model.integrals, model.acceleration_terms)
-    Cf = _lift_deficiency(C)
+    lc = model.loads
+    Cf = lift_deficiency(C)
     kb = float(k) / model.section.b
     ck = complex(Cf(float(k)))
     return (
@@ -97,16 +70,94 @@ def aerodynamic_matrix(model, k, C=None):
     )
 
 
-def _roots(model, k, C, struct):
-    """Eigenvalues ``p`` and vectors of the flutter QEP at reduced frequency ``k``."""
-    M, Cs, K, _ = struct
-    n = M.shape[0]
-    Meff = M + (model.section.b / k) ** 2 * aerodynamic_matrix(model, k, C)
-    Z, I = np.zeros((n, n)), np.eye(n)
-    A = np.block([[Z, I], [-K, -Cs]])
-    B = np.block([[I, Z], [Z, Meff]])
-    p, V = sla.eig(A, B)
-    return p, V[:n]
+def _polyeig(coefs, sigma):
+    """Finite roots of ``Σ_n N_n s^n`` (``coefs = [N_0, N_1, ..]``), scaled by ``s = σ t``
+    for balance, and their null vectors (first companion linearization)."""
+    c = [M * sigma**n for n, M in enumerate(coefs)]
+    top = max(np.abs(M).max() for M in c)
+    while len(c) > 1 and np.abs(c[-1]).max() <= 1e-14 * top:
+        c.pop()  # structurally absent highest powers
+    while len(c) > 1 and np.abs(c[0]).max() <= 1e-14 * top:
+        c.pop(0)  # absent lowest powers: roots at s = 0, never neutral
+    n, d = c[0].shape[0], len(c) - 1
+    if d == 0:
+        return np.array([], dtype=complex), np.zeros((n, 0), dtype=complex)
+    A = np.zeros((n * d, n * d), dtype=complex)
+    B = np.eye(n * d, dtype=complex)
+    A[: n * (d - 1), n:] = np.eye(n * (d - 1))
+    for i in range(d):
+        A[n * (d - 1) :, n * i : n * (i + 1)] = -c[i]
+    B[n * (d - 1) :, n * (d - 1) :] = c[d]
+    t, V = sla.eig(A, B)
+    ok = np.isfinite(t) & (np.abs(t) < 1e10)
+    return sigma * t[ok], V[:n, ok]
+
+
+def _roots(form, k, C, sigma):
+    """Roots ``p`` and vectors ``q̂`` of ``D(p; p b/(i k)) q̂ = 0`` at reduced frequency ``k``."""
+    return _polyeig(form.polynomial(k, C)[1], sigma)
+
+
+def _nearest_zero(form, U, omega, C, target=0.0):
+    """The eigenvalue of ``D(iω; U0)`` nearest ``target``."""
+    mu = np.linalg.eigvals(form.matrix(U, 1j * omega, C))
+    return mu[np.argmin(np.abs(mu - target))]
+
+
+def _polish(form, U, omega, C, max_iter=8):
+    """Newton's method on ``μ(U0, ω) = 0``, ``μ`` the eigenvalue of ``D(iω; U0)`` nearest
+    zero (two real equations, two real unknowns; central differences for the Jacobian):
+    the neutral point to the rounding of ``D`` itself, which the fixed-k polynomial roots
+    (a linearization whose terms cancel at high ``k``) do not reach."""
+    U0, omega0 = U, omega
+    for _ in range(max_iter):
+        mu = _nearest_zero(form, U, omega, C)
+        hU, hw = 1e-6 * U, 1e-6 * omega
+        dU = (
+            _nearest_zero(form, U + hU, omega, C, mu) - _nearest_zero(form, U - hU, omega, C, mu)
+        ) / (2 * hU)
+        dw = (
+            _nearest_zero(form, U, omega + hw, C, mu) - _nearest_zero(form, U, omega - hw, C, mu)
+        ) / (2 * hw)
+        J = np.array([[dU.real, dw.real], [dU.imag, dw.imag]])
+        try:
+            step = np.linalg.solve(J, [-mu.real, -mu.imag])
+        except np.linalg.LinAlgError:
+            break
+        if not (abs(step[0]) < 1e-3 * U and abs(step[1]) < 1e-3 * omega):
+            break  # not converging to this point: keep the polynomial root
+        U, omega = U + step[0], omega + step[1]
+        if abs(step[0]) <= 1e-15 * U and abs(step[1]) <= 1e-15 * omega:
+            break
+    moved = abs(U - U0) > 1e-3 * U0 or abs(omega - omega0) > 1e-3 * omega0
+    if moved or abs(_nearest_zero(form, U, omega, C)) > abs(_nearest_zero(form, U0, omega0, C)):
+        return U0, omega0  # Newton left the root it started from
+    return U, omega
+
+
+def _divergence(form, U_max=None):
+    """The real positive roots ``U0`` of ``det D(0; U0) = 0`` (a Laurent polynomial in
+    ``U0``: structure, steady loads, steady controller gains), ascending."""
+    terms = {}
+    for (a, m), M in list(form.P0.items()) + list(form.P1.items()):
+        if a == 0:
+            terms[m] = terms.get(m, 0) + M
+    for j in range(form.kc.shape[1]):
+        for R in (form.R0[j], form.R1[j]):
+            for (a, m), r in R.items():
+                if a == 0:
+                    terms[m] = terms.get(m, 0) - np.outer(form.kc[:, j], r)
+    lo, hi = min(terms), max(terms)
+    coefs = [
+        np.asarray(terms.get(m, np.zeros((form.nq, form.nq))), dtype=complex)
+        for m in range(lo, hi + 1)
+    ]
+    sec = form.model.section
+    U, _ = _polyeig(coefs, sec.b * sec.omega_alpha)
+    U = U[(np.abs(U.imag) <= 1e-9 * np.abs(U)) & (U.real > 0)].real
+    if U_max is not None:
+        U = U[U <= U_max]
+    return tuple(float(u) for u in np.sort(U))
 
 
 @dataclass(frozen=True)
@@ -126,16 +177,23 @@ class NeutralPoint:
 
 @dataclass(frozen=True, eq=False)
 class FrequencyFlutterResult(ResultMixin):
-    """The neutral points of the frequency-domain flutter equation, sorted by speed."""
+    """The neutral points of the frequency-domain flutter equation, sorted by speed, and
+    the divergence speeds (``det D(0; U0) = 0``, ascending)."""
 
     label: str
     points: tuple
     dof_names: tuple
+    divergence: tuple = ()
 
     @property
     def flutter_speed(self) -> float | None:
         """The lowest neutral speed (the flutter speed of a section stable at low speed)."""
         return self.points[0].U if self.points else None
+
+    @property
+    def divergence_speed(self) -> float | None:
+        """The lowest divergence speed [m/s] (``None`` if there is none)."""
+        return self.divergence[0] if self.divergence else None
 
     def to_dict(self) -> dict:
         return {
@@ -144,16 +202,33 @@ class FrequencyFlutterResult(ResultMixin):
             "U": [p.U for p in self.points],
             "omega": [p.omega for p in self.points],
             "k": [p.k for p in self.points],
+            "divergence_U": list(self.divergence),
         }
 
 
+def _track(form, ks, C, sigma):
+    """The roots at every ``k`` of the grid, each row matched to the previous one."""
+    P, prev = [], None
+    for k in ks:
+        p, _ = _roots(form, k, C, sigma)
+        if prev is not None:
+            row = np.full(prev.size, np.nan + 1j * np.nan)
+            r, c = linear_sum_assignment(np.abs(prev[:, None] - p[None, :]))
+            row[r] = p[c]
+            p = row
+        P.append(p)
+        prev = np.where(np.isfinite(p), p, prev) if prev is not None else p
+    return np.array(P)
+
+
 def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U_max=None):
-    """Neutral points of the frequency-domain flutter equation (module docstring).
+    """Neutral points and divergence of the frequency-domain equation (module docstring).
 
     Parameters
     ----------
     model : Model
-        Section and flap modes; flap actuators held (``β_ctrl = 0``), no controller.
+        The section with any flap modes, built-in controllers (each one's transfer at
+        ``s = iω``: :mod:`aeroservo.model.frequency_form`) and actuator lags.
     C : None, 'theodorsen', IndicialSet or callable
         Lift deficiency; default Theodorsen's exact ``C(k)``.
     k_range : (float, float)
@@ -161,10 +236,9 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
     n_k : int
         Number of reduced frequencies of the scan.
     xtol : float
-
         Absolute tolerance on ``k`` of the refinement.
     U_max : float, optional
-        Drop neutral points faster than this.
+        Drop neutral points and divergence speeds faster than this.
 
     Returns
     -------
@@ -173,43 +247,38 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
     k_min, k_max = (float(v) for v in k_range)
     if not 0 < k_min < k_max:
         raise ValueError(f"k_range={k_range!r} must satisfy 0 < k_min < k_max")
-    if model.controller is not None:
-        raise ValueError("frequency_flutter takes the uncontrolled model (controller=None)")
-    struct = structural_matrices(model.section, model.flap)
+    lift_deficiency(C)
+    form = FrequencyForm(model)
+    sigma = model.section.omega_alpha
     ks = np.geomspace(k_min, k_max, int(n_k))
-    P = []
-    prev = None
-    for k in ks:
-        p, _ = _roots(model, k, C, struct)
-        if prev is not None:  # follow the branches
-            _, col = linear_sum_assignment(np.abs(prev[:, None] - p[None, :]))
-            p = p[col]
-        P.append(p)
-        prev = p
-    P = np.array(P)
+    P = _track(form, ks, C, sigma)
     b = model.section.b
     points = []
     for j in range(P.shape[1]):
         re = P[:, j].real
         for i in np.nonzero(np.sign(re[:-1]) * np.sign(re[1:]) < 0)[0]:
-            if P[i, j].imag <= 0 or P[i + 1, j].imag <= 0:
+            if not P[i, j].imag > 0 or not P[i + 1, j].imag > 0:
                 continue
             k0, k1 = ks[i], ks[i + 1]
             p0, p1 = P[i, j], P[i + 1, j]
 
             def pick(k, k0=k0, k1=k1, p0=p0, p1=p1):
-                p, V = _roots(model, k, C, struct)
+                p, V = _roots(form, k, C, sigma)
                 guess = p0 + (p1 - p0) * (k - k0) / (k1 - k0)
                 m = int(np.argmin(np.abs(p - guess)))
                 return p[m], V[:, m]
 
             kf = brentq(lambda k: pick(k)[0].real, k0, k1, xtol=xtol, rtol=4 * np.finfo(float).eps)
             p, v = pick(kf)
-            omega = p.imag
-            U = omega * b / kf
+            if not p.imag > 0:
+                continue  # the branch picked at kf is not the upper one
+            U, omega = _polish(form, p.imag * b / kf, p.imag, C)
+            kf = omega * b / U
             if U_max is not None and U > U_max:
                 continue
             v = v / v[np.argmax(np.abs(v))]
             points.append(NeutralPoint(float(U), float(omega), float(kf), v))
     points.sort(key=lambda q: q.U)
-    return FrequencyFlutterResult(model.label, tuple(points), tuple(model.dof_names))
+    return FrequencyFlutterResult(
+        model.label, tuple(points), tuple(model.dof_names), _divergence(form, U_max)
+    )
