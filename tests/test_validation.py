@@ -254,3 +254,62 @@ def test_cli_validate_quick(capsys):
     assert rc == 0
     assert "Largest disagreement per curve" in out and "Hodges & Pierce" in out
     assert "DIFFER" not in out
+
+
+# ------------------------------------------------------------------ several flap modes
+def _two_flap_file():
+    from aeroservo.model.sectionfile import example_path, load_case
+
+    return load_case(example_path("two_flap_modes")).model
+
+
+def test_discretized_model_of_one_mode_as_flaps_is_the_flap_model():
+    """The several-mode path with one mode (Flaps of one Flap) gives the one-mode N-point
+    integrals and limits (the cross terms vanish)."""
+    from aeroservo.model.section import Flaps
+
+    m = reference_model("dp_08")
+    one = DiscretizedModel.from_model(m, 300)
+    many = DiscretizedModel.from_model(m.replace(flap=Flaps((m.flap,))), 300)
+    for f in ("H_y", "H_dydx", "F_dydx", "F_y", "G_dydx", "G_y", "P_yy", "P_xx"):
+        assert np.ravel(getattr(many.integrals, f))[0] == pytest.approx(
+            getattr(one.integrals, f), rel=1e-13
+        )
+    assert many.pressure.steady_per_beta == pytest.approx(one.pressure.steady_per_beta, rel=1e-13)
+
+
+def test_discretized_cross_terms_converge_to_the_exact_mode_integrals():
+    """P_yy, P_xx (polarization) and Q (sensor sums) of the two-flap example's modes
+    against mode_integrals (adaptive quadrature split at the other hinge, a separate
+    code): the error falls with N; Q is antisymmetric."""
+    m = _two_flap_file()
+    ex = m.integrals
+    errs = []
+    for N in (200, 800, 3200):
+        d = DiscretizedModel.from_model(m, N).integrals
+        assert np.allclose(d.Q, -d.Q.T, rtol=0, atol=1e-15)
+        errs.append(
+            [abs(getattr(d, f)[0, 1] / getattr(ex, f)[0, 1] - 1) for f in ("P_yy", "P_xx", "Q")]
+        )
+    errs = np.array(errs)
+    assert np.all(errs[1] < errs[0]) and np.all(errs[2] < errs[1])
+    assert errs[2].max() < 1e-3
+
+
+def test_discretized_two_flap_model_converges_to_the_continuous_one():
+    """The flutter speed (Δp and AoA loops closed) and divergence speed of the two-flap
+    example with N-point integrals converge to the continuous model's as N grows."""
+    m = _two_flap_file()
+    exact = stability(m, (100, 200), 100)
+    errs = []
+    for N in (200, 800, 3200):
+        r = stability(DiscretizedModel.from_model(m, N), (100, 200), 100)
+        errs.append(
+            (
+                abs(r.flutter_speed / exact.flutter_speed - 1),
+                abs(r.divergence_speed / exact.divergence_speed - 1),
+            )
+        )
+    errs = np.array(errs)
+    assert np.all(errs[1] < errs[0] / 4) and np.all(errs[2] < errs[1] / 4)
+    assert errs[2].max() < 2e-3

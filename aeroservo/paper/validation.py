@@ -37,17 +37,16 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
 from ..analysis.marching import march
 from ..analysis.stability import stability
-from ..model.aerodynamics import FLAT_PLATE, JONES, IndicialSet, pressure_coefficients
+from ..model.aerodynamics import FLAT_PLATE, JONES, IndicialSet
 from ..model.descriptor import Model
-from ..model.integrals import discretized_integrals, discretized_sensor_integrals
 from ..model.section import typical_section
 from . import theodorsen as th
+from .discretized import DiscretizedModel
 from .reference import reference_model
 
 __all__ = [
@@ -717,76 +716,6 @@ def published_cases() -> str:
 # --------------------------------------------------------------------------------------------
 # Convergence with the number of chord points
 # --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class DiscretizedModel(Model):
-    """A :class:`~aeroservo.model.descriptor.Model` whose shape integrals are the paper's N-point sums.
-
-    Identical to :class:`Model` except that :attr:`integrals` is
-    :func:`aeroservo.model.integrals.discretized_integrals` ``(shape, b, n_points)`` and the pressure
-    sensor uses :func:`aeroservo.model.integrals.discretized_sensor_integrals`, so ``loads``,
-    ``descriptor``, ``pencil`` and :func:`aeroservo.analysis.stability.stability` all see the
-    discretized integrals.
-
-    Parameters
-    ----------
-    n_points : int
-        Number of chord points ``N`` (>= 2; the paper used 50-2000).
-    (others as :class:`Model`)
-    """
-
-    n_points: int = 500
-
-    def __post_init__(self):
-        if not (isinstance(self.n_points, (int, np.integer)) and self.n_points >= 2):
-            raise ValueError(f"n_points must be an integer >= 2, got {self.n_points!r}")
-        if self.flap is None:
-            raise ValueError(
-                "DiscretizedModel needs a flap: the rigid airfoil has no shape "
-                "integrals to discretize"
-            )
-        super().__post_init__()
-
-    @cached_property
-    def integrals(self):
-        """Shape integrals on the ``N``-point chord discretization."""
-        return discretized_integrals(self.flap.shape, self.section.b, int(self.n_points))
-
-    def pressure_at(self, eps_p):
-        """Pressure coefficients at ``ε_p`` from the ``N``-point sensor integrals.
-
-        The coefficients of ``Δp(ε_p)``, docs/theory.md (T.35), with ``f_y``, ``f_dydx``
-        and their derivatives (T.26) summed on the chord discretization.
-
-        Parameters
-        ----------
-        eps_p : float
-            Sensor position ``ε_p`` (half chords from mid-chord), ``-1 < ε_p < 1``.
-
-        Returns
-        -------
-        PressureCoefficients
-        """
-        return pressure_coefficients(
-            self.section,
-            self.integrals,
-            discretized_sensor_integrals(self.flap.shape, eps_p, int(self.n_points)),
-        )
-
-    @classmethod
-    def from_model(cls, model: Model, n_points: int) -> DiscretizedModel:
-        """The same configuration as ``model`` with N-point integrals."""
-        return cls(
-            model.section,
-            model.flap,
-            model.indicial,
-            model.controller,
-            model.t_half,
-            model.acceleration_terms,
-            model.name,
-            n_points=n_points,
-        )
 
 
 def _onset(result):
