@@ -151,3 +151,36 @@ def test_divergence_of_the_uncontrolled_section_is_the_sweeps():
         div = _sweep_limits(m, 300.0)[1]
         assert len(div) == len(fd.divergence) >= 1
         assert fd.divergence == pytest.approx(tuple(div), rel=1e-9)
+
+
+def test_user_state_space_controller_frequency_domain_equals_the_sweep():
+    """Any control.StateSpace closed around the plant (ControlledModel): a first-order
+    filtered pressure law, its transfer K(s) in D(s; U0), Jones' C(k) in both; the neutral
+    point and the divergence speed against the ControlledModel sweep (descriptor of the
+    closed loop) to 1e-9."""
+    import control as ct
+
+    from aeroservo.model.plant import ControlledModel
+
+    m = reference_model("dp_08", t_half=0.01).replace(indicial=JONES)
+    g = m.controller.gains(m, [60.0])["dp"][0]
+    K = ct.ss(ct.tf([40.0 * g], [1.0, 40.0]))
+    K = ct.ss(K.A, K.B, K.C, K.D, inputs=["dp"], outputs=["beta_set"])
+    cm = ControlledModel(m.replace(controller=None), K, eps_p=-0.8)
+    fd = frequency_flutter(cm, C=JONES, k_range=(0.01, 100.0), n_k=1000, U_max=300.0)
+    flutter, div = _sweep_limits(cm, 300.0)
+    assert len(fd.points) == len(flutter) >= 1 and len(fd.divergence) == len(div) >= 1
+    assert [p.U for p in fd.points] == pytest.approx(flutter, rel=1e-9)
+    assert list(fd.divergence) == pytest.approx(div, rel=1e-9)
+    # the static user law g·Δp is the built-in controller at 60 m/s
+    static = ControlledModel(
+        m.replace(controller=None),
+        ct.ss([], [], [], [[g]], inputs=["dp"], outputs=["beta_set"]),
+        eps_p=-0.8,
+    )
+    from aeroservo.model.frequency_form import section_frequency_matrix
+
+    s = 40j
+    assert np.allclose(
+        section_frequency_matrix(static, 60.0, s), section_frequency_matrix(m, 60.0, s), rtol=1e-12
+    )

@@ -142,17 +142,26 @@ def _divergence(form, U_max=None):
     for (a, m), M in list(form.P0.items()) + list(form.P1.items()):
         if a == 0:
             terms[m] = terms.get(m, 0) + M
-    for j in range(form.kc.shape[1]):
-        for R in (form.R0[j], form.R1[j]):
-            for (a, m), r in R.items():
-                if a == 0:
-                    terms[m] = terms.get(m, 0) - np.outer(form.kc[:, j], r)
+    rows = [(j, 1.0, R) for j in range(form.kc.shape[1]) for R in (form.R0[j], form.R1[j])]
+    if form.user is not None:  # K(0) = D_K - C_K A_K⁻¹ B_K, the controller's steady gain
+        K = form.user.controller_at(form.section.b * form.section.omega_alpha)
+        K0 = np.asarray(K.D, dtype=float)
+        if K.nstates:
+            if np.linalg.matrix_rank(K.A) < K.nstates:
+                return ()  # integral action: no static equilibrium off zero, no divergence
+            K0 = K0 - K.C @ np.linalg.solve(K.A, K.B)
+        for r, j in enumerate(form.user.commands):
+            rows += [(j, K0[r, i], R) for i, Y in enumerate(form.Y) for R in Y]
+    for j, g, R in rows:
+        for (a, m), r in R.items():
+            if a == 0:
+                terms[m] = terms.get(m, 0) - g * np.outer(form.kc[:, j], r)
     lo, hi = min(terms), max(terms)
     coefs = [
         np.asarray(terms.get(m, np.zeros((form.nq, form.nq))), dtype=complex)
         for m in range(lo, hi + 1)
     ]
-    sec = form.model.section
+    sec = form.section
     U, _ = _polyeig(coefs, sec.b * sec.omega_alpha)
     U = U[(np.abs(U.imag) <= 1e-9 * np.abs(U)) & (U.real > 0)].real
     if U_max is not None:
@@ -226,9 +235,10 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
 
     Parameters
     ----------
-    model : Model
+    model : Model or ControlledModel
         The section with any flap modes, built-in controllers (each one's transfer at
-        ``s = iω``: :mod:`aeroservo.model.frequency_form`) and actuator lags.
+        ``s = iω``: :mod:`aeroservo.model.frequency_form`) and actuator lags, or a user's
+        (speed-independent) ``control.StateSpace`` closed around the plant.
     C : None, 'theodorsen', IndicialSet or callable
         Lift deficiency; default Theodorsen's exact ``C(k)``.
     k_range : (float, float)
@@ -249,10 +259,10 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
         raise ValueError(f"k_range={k_range!r} must satisfy 0 < k_min < k_max")
     lift_deficiency(C)
     form = FrequencyForm(model)
-    sigma = model.section.omega_alpha
+    sigma = form.section.omega_alpha
     ks = np.geomspace(k_min, k_max, int(n_k))
     P = _track(form, ks, C, sigma)
-    b = model.section.b
+    b = form.section.b
     points = []
     for j in range(P.shape[1]):
         re = P[:, j].real

@@ -30,8 +30,10 @@ from collections import defaultdict
 import numpy as np
 from scipy.special import hankel2
 
+from . import signals
 from .aerodynamics import IndicialSet
 from .controllers import lag_rate
+from .plant import ControlledModel
 
 __all__ = ["theodorsen_C", "lift_deficiency", "FrequencyForm", "section_frequency_matrix"]
 
@@ -106,8 +108,9 @@ class FrequencyForm:
 
     Parameters
     ----------
-    model : Model
-        The section with any flap modes, built-in controllers and actuators.
+    model : Model or ControlledModel
+        The section with any flap modes, built-in controllers and actuators; or a user's
+        controller closed around the plant (``K(s) = D_K + C_K (sI - A_K)⁻¹ B_K``).
 
     Attributes
     ----------
@@ -122,6 +125,9 @@ class FrequencyForm:
     """
 
     def __init__(self, model):
+        self.user = model if isinstance(model, ControlledModel) else None
+        if self.user is not None:
+            model = self.user.model  # the plant; the user's K(s) is closed around it
         self.model = model
         sec, lc = model.section, model.loads
         nq, nf = model.nq, model.nf
@@ -143,7 +149,8 @@ class FrequencyForm:
         for c in model.controllers:
             w = c.weights(nf)
             for sig in c.signals:
-                y0, y1 = self._signal_row(c, sig)
+                eps = (getattr(c, "eps_ctrl", None), getattr(c, "eps_p", None))
+                y0, y1 = self._signal_row(c, sig, *eps)
                 for mg, g in _laurent_gain(c, model, sig).items():
                     for j in np.flatnonzero(w):
                         for (a, m), r in y0.items():
@@ -153,8 +160,17 @@ class FrequencyForm:
         self.R0 = [dict(r) for r in self.R0]
         self.R1 = [dict(r) for r in self.R1]
         self.lam = tuple(lag_rate(t) if t > 0 else None for t in model.t_halves)
+        self.Y = []
+        if self.user is not None:
+            (pc, *_), (pp, *_) = signals.sensor_points(model, self.user.eps_ctrl, self.user.eps_p)
+            self.Y = [self._signal_row("the user controller", g, pc, pp) for g in self.user.signals]
 
-    def _signal_row(self, ctrl, sig):
+    @property
+    def section(self):
+        """The section (of the plant, for a ControlledModel)."""
+        return self.model.section
+
+    def _signal_row(self, ctrl, sig, eps_ctrl, eps_p):
         """Frequency rows ``(Y without C, Y with C)`` of a sensor signal, dicts
         ``(a, m) -> (nq,)`` (module notes)."""
         nq, model = self.nq, self.model
@@ -166,9 +182,9 @@ class FrequencyForm:
                     return {(a, 0): e[i]}, {}
         sec = model.section
         if sig == "alpha_ctrl":
-            return {(0, 0): e[1], (1, -1): -e[0] + sec.b * (ctrl.eps_ctrl - sec.eps_ea) * e[1]}, {}
+            return {(0, 0): e[1], (1, -1): -e[0] + sec.b * (eps_ctrl - sec.eps_ea) * e[1]}, {}
         if sig == "dp":
-            pc, lc = model.pressure_at(ctrl.eps_p), model.loads
+            pc, lc = model.pressure_at(eps_p), model.loads
             y0 = {
                 (2, 0): np.asarray(pc.p_acc, dtype=float),
                 (1, 1): np.asarray(pc.p_rate, dtype=float) + pc.p_w34 * lc.d_w,
@@ -177,7 +193,7 @@ class FrequencyForm:
             y1 = {(1, 1): pc.p_weff * lc.d_w, (0, 2): pc.p_weff * lc.e_w}
             return y0, y1
         raise ValueError(
-            f"controller {ctrl!r} reads {sig!r}: the frequency form knows the displacements, "
+            f"{ctrl!r} reads {sig!r}: the frequency form knows the displacements, "
             f"velocities, accelerations, 'alpha_ctrl' and 'dp'"
         )
 
@@ -207,19 +223,29 @@ class FrequencyForm:
             return sum(scale * s**a * U**m * M for (a, m), M in terms.items())
 
         D = value(self.P0) + value(self.P1, Ck)
-        for j in range(self.kc.shape[1]):
+        rows = [value(self.R0[j]) + value(self.R1[j], Ck) for j in range(self.kc.shape[1])]
+        if self.user is not None:  # β_set = K(s) y, the user's controller at U0
+            K = self.user.controller_at(U.real if isinstance(U, complex) else U)
+            Ks = np.asarray(K.D, dtype=complex)
+            if K.nstates:
+                Ks = Ks + K.C @ np.linalg.solve(s * np.eye(K.nstates) - K.A, K.B)
+            Y = [value(y0) + value(y1, Ck) for y0, y1 in self.Y]
+            for r, j in enumerate(self.user.commands):
+                rows[j] = rows[j] + sum(Ks[r, i] * y for i, y in enumerate(Y))
+        for j, row in enumerate(rows):
             aj = 1.0 if self.lam[j] is None else self.lam[j] / (self.lam[j] - s)
-            row = value(self.R0[j]) + value(self.R1[j], Ck)
             D = D - aj * np.outer(self.kc[:, j], row)
         return np.asarray(D, dtype=complex) + np.zeros((self.nq, self.nq))
 
     def polynomial(self, k, C=None) -> list:
         """``D(s; U0 = s b/(i k))`` at a fixed reduced frequency ``k > 0``, times
-        ``s^{-e} Π_lag (λ_j - s)``, as the coefficient matrices ``[N_0, N_1, ..]`` of a
-        matrix polynomial in ``s`` (lowest power first; ``e`` the lowest power of ``s``).
+        ``Π_lag (λ_j - s)`` (and ``det(sI - A_K)`` of a user controller), as
+        ``(e, [N_0, N_1, ..])``: the coefficient matrices of a matrix polynomial in ``s``
+        from the power ``e`` up, docs/theory.md (T.124).
 
-        Its roots are those of ``det D`` and the actuator poles ``λ_j`` (real, never
-        neutral); on ``s = iω`` with ``U0 = ωb/k`` real they are the neutral points.
+        Its roots are those of ``det D``, the actuator poles ``λ_j`` (real, never neutral)
+        and the user controller's poles; on ``s = iω`` with ``U0 = ωb/k`` real they are the
+        neutral points.
         """
         c = self.b / (1j * float(k))
         Ck = complex(np.asarray(lift_deficiency(C)(float(k))))
@@ -230,39 +256,92 @@ class FrequencyForm:
                 out[a + m] = out[a + m] + scale * c**m * M
             return out
 
-        base = poly(self.P0)
-        for n, M in poly(self.P1, Ck).items():
-            base[n] = base[n] + M
+        def both(t0, t1):
+            out = poly(t0)
+            for n, M in poly(t1, Ck).items():
+                out[n] = out[n] + M
+            return out
+
+        det, NK = ([1.0], None) if self.user is None else _user_polynomials(self.user)
+        rows = [
+            (_times(_as_list(both(self.R0[j], self.R1[j]), None), det), j)
+            for j in range(self.kc.shape[1])
+        ]
+        if self.user is not None:
+            Y = [_as_list(both(y0, y1), None) for y0, y1 in self.Y]
+            for r, j in enumerate(self.user.commands):
+                rows += [(_times(y, NK[r][i]), j) for i, y in enumerate(Y)]
         lags = [lam for lam in self.lam if lam is not None]
-        parts = [(_as_list(base, self.nq), lags)]
-        for j in range(self.kc.shape[1]):
-            row = poly(self.R0[j])
-            for n, r in poly(self.R1[j], Ck).items():
-                row[n] = row[n] + r
-            M = {n: -np.outer(self.kc[:, j], r) for n, r in row.items()}
-            if self.lam[j] is None:
-                parts.append((_as_list(M, self.nq), lags))
-            else:
-                others = [lam for i, lam in enumerate(self.lam) if lam is not None and i != j]
-                M = {n: self.lam[j] * X for n, X in M.items()}
-                parts.append((_as_list(M, self.nq), others))
-        out = []
-        for coefs, roots in parts:
-            for r in roots:  # times (λ - s)
-                coefs = _times_linear(coefs, r)
-            out = _add(out, coefs)
+        out = _times(_as_list(both(self.P0, self.P1), self.nq), det)
+        for r in lags:  # the structure and loads times every lag's (λ - s)
+            out = _times_linear(out, r)
+        for row, j in rows:
+            out = _add(out, self._actuated(row, j, lags))
         return out
+
+    def _actuated(self, row, j, lags):
+        """``-k_ctrl,j ⊗ row`` times ``a_j(s) Π_lag (λ_i - s)``, a polynomial."""
+        lo, c = row
+        M = (lo, [-np.outer(self.kc[:, j], r) for r in c])
+        if self.lam[j] is None:
+            roots = lags
+        else:
+            roots = [lam for i, lam in enumerate(self.lam) if lam is not None and i != j]
+            M = (M[0], [self.lam[j] * X for X in M[1]])
+        for r in roots:
+            M = _times_linear(M, r)
+        return M
+
+
+def _user_polynomials(cm):
+    """``det(sI - A_K)`` and ``N_K(s) = det(sI - A_K) K(s)`` (entry ``[r][i]``) of a
+    :class:`~aeroservo.model.plant.ControlledModel`'s controller, coefficient lists lowest
+    power first (Faddeev-LeVerrier: ``adj(sI - A) = Σ_m s^{n-1-m} B_m``)."""
+    U_ref = cm.model.section.b * cm.model.section.omega_alpha
+    K, K2 = cm.controller_at(U_ref), cm.controller_at(2.0 * U_ref)
+    if any(not np.array_equal(getattr(K, a), getattr(K2, a)) for a in "ABCD"):
+        raise ValueError(
+            "a speed-scheduled controller has no fixed-k frequency form (its U0 dependence "
+            "is arbitrary); evaluate section_frequency_matrix at real U0 instead"
+        )
+    A, B, C, D = (np.asarray(getattr(K, a), dtype=float) for a in "ABCD")
+    n = A.shape[0]
+    c, Bm, adj = [1.0], np.eye(n), []
+    for i in range(1, n + 1):
+        adj.append(Bm)
+        ci = -np.trace(A @ Bm) / i
+        c.append(ci)
+        Bm = A @ Bm + ci * np.eye(n)
+    det = c[::-1]  # s^n + c_1 s^{n-1} + ... + c_n, lowest power first
+    NK = []
+    for r in range(D.shape[0]):
+        NK.append([])
+        for i in range(D.shape[1]):
+            coef = [D[r, i] * x for x in det]
+            for m, Bm in enumerate(adj):
+                coef[n - 1 - m] += float(C[r] @ Bm @ B[:, i])
+            NK[r].append(coef)
+    return det, NK
 
 
 def _as_list(terms, nq):
-    """``{power: matrix}`` with powers from ``e`` as ``(e, [matrices from power e])``."""
+    """``{power: array}`` as ``(lowest power, [arrays from that power up])`` (``nq``: the
+    size of a zero matrix for no terms, ``None`` for a zero row)."""
     if not terms:
-        return (0, [np.zeros((nq, nq), dtype=complex)])
+        return (0, [np.zeros((nq, nq) if nq else 1, dtype=complex)])
     lo, hi = min(terms), max(terms)
-    return (
-        lo,
-        [np.asarray(terms.get(n, np.zeros((nq, nq))), dtype=complex) for n in range(lo, hi + 1)],
-    )
+    zero = np.zeros_like(np.asarray(next(iter(terms.values())), dtype=complex))
+    return (lo, [np.asarray(terms.get(n, zero), dtype=complex) + zero for n in range(lo, hi + 1)])
+
+
+def _times(p, q):
+    """``p(s) q(s)``, ``q`` a list of scalar coefficients (lowest power first)."""
+    lo, c = p
+    out = [np.zeros_like(c[0]) for _ in range(len(c) + len(q) - 1)]
+    for i, M in enumerate(c):
+        for j, x in enumerate(q):
+            out[i + j] = out[i + j] + x * M
+    return (lo, out)
 
 
 def _times_linear(p, lam):
@@ -296,8 +375,9 @@ def section_frequency_matrix(model, U, s, C=None) -> np.ndarray:
 
     Parameters
     ----------
-    model : Model
-        The section model (any flap modes, built-in controllers, actuator lags).
+    model : Model or ControlledModel
+        The section model (any flap modes, built-in controllers, actuator lags), or a
+        user's ``control.StateSpace`` closed around the plant (its ``K(s)`` at ``s``).
     U : float
         Flow speed [m/s], finite and > 0.
     s : complex
