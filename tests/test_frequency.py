@@ -184,3 +184,36 @@ def test_user_state_space_controller_frequency_domain_equals_the_sweep():
     assert np.allclose(
         section_frequency_matrix(static, 60.0, s), section_frequency_matrix(m, 60.0, s), rtol=1e-12
     )
+
+
+def _rational_fit(n, k_min=1e-3, k_max=1e2):
+    """A least-squares n-lag fit of Theodorsen's C(k) (poles b_i geometric over the k range,
+    ΣA_i = 1/2 so that C(∞) = 1/2 exactly); returns the IndicialSet and the largest error."""
+    from aeroservo.model.aerodynamics import IndicialSet
+
+    b = np.geomspace(0.5 * k_min, 2 * k_max, n)
+    k = np.geomspace(k_min, k_max, 400)
+    G = 1j * k[:, None] / (1j * k[:, None] + b[None, :])  # C = 1 - G A
+    C = theodorsen_C(k)
+    M, y = np.vstack([G.real, G.imag]), np.r_[1 - C.real, -C.imag]
+    kkt = np.block([[M.T @ M, np.ones((n, 1))], [np.ones((1, n)), np.zeros((1, 1))]])
+    A = np.linalg.solve(kkt, np.r_[M.T @ y, 0.5])[:n]
+    return IndicialSet(tuple(A), tuple(b), f"{n}-lag fit"), float(np.abs(1 - G @ A - C).max())
+
+
+def test_exact_C_with_controllers_is_the_limit_of_high_order_lag_fits():
+    """The two-flap example (Δp and AoA loops, actuator lags) with Theodorsen's exact C(k)
+    in the frequency domain, against state-space sweeps whose wake is a 10-, 14- and 18-lag
+    fit of C(k) (an independent route: lag states, descriptor pencil): the sweep's flutter
+    speeds converge to the exact-C(k) ones as the fit error falls (4e-3, 3e-4, 3e-5)."""
+    m = _two_flap_file()
+    exact = frequency_flutter(m, k_range=(0.01, 100.0), n_k=1000, U_max=300.0)
+    ref = [p.U for p in exact.points]
+    errs = []
+    for n in (10, 14, 18):
+        ind, fit_err = _rational_fit(n)
+        flutter, div = _sweep_limits(m.replace(indicial=ind), 300.0)
+        assert len(flutter) == len(ref)
+        errs.append(max(abs(a / b - 1) for a, b in zip(flutter, ref)))
+        assert div == pytest.approx(list(exact.divergence), rel=1e-9)  # C(0) = 1 for all
+    assert errs[0] > errs[1] > errs[2] and errs[2] < 5e-5
