@@ -22,6 +22,7 @@ from aeroservo.model.integrals import (
     SingularSensorError,
     discretized_integrals,
     discretized_sensor_integrals,
+    mode_integrals,
     sensor_integrals,
     shape_integrals,
 )
@@ -489,3 +490,67 @@ def test_bad_shape_and_n_points():
     for n in (1, 0, 10.5):
         with pytest.raises(ValueError, match="n_points"):
             discretized_integrals(cubic_flap(0.8), 0.5, n)
+
+
+# --------------------------------------------------------------------------------------------
+# Many modes: cross integrals against nested quadrature, independent of the other modes
+# --------------------------------------------------------------------------------------------
+
+
+def _many_modes(n, hinges=(0.6, 0.75, 0.4)):
+    """``n`` polynomial modes of degree 1-4 with random coefficients, on a few hinges."""
+    rng = np.random.default_rng(7)
+    return [
+        PolynomialShape(hinges[j % len(hinges)], (0.0,) + tuple(rng.uniform(-1, 1, 1 + j % 4)))
+        for j in range(n)
+    ]
+
+
+@pytest.mark.parametrize(
+    ("pairs", "tol"),
+    [(((1, 2),), 1e-9), pytest.param(((0, 1), (0, 2), (1, 2)), 1e-11, marks=pytest.mark.slow)],
+    ids=["one pair", "all pairs"],
+)
+def test_cross_integrals_against_nested_quad(pairs, tol):
+    # P_{g1 g2}[k, l] = ∫ g1_k(ε) f_{g2,l}(ε) dε by QUADPACK, inner f_l by quad_f (break
+    # point at the log singularity), outer split at the inner hinge: the same integrand
+    shapes = _many_modes(3)  # hinges 0.6, 0.75, 0.4: both orders of the split
+    mi = mode_integrals(shapes, 1.0)
+    for k, l in pairs:
+        sk, sl = shapes[k], shapes[l]
+        pts = [sl.eps_hp] if sk.eps_hp < sl.eps_hp < 1.0 else None
+
+        def P(w1, w2):
+            g = g_fun(sk, w1)
+            return quad(
+                lambda e: g(e) * quad_f(sl, w2, e, tol=tol),
+                sk.eps_hp,
+                1.0,
+                points=pts,
+                epsabs=0,
+                epsrel=10 * tol,
+                limit=100,
+            )[0]
+
+        rtol = 100 * tol
+        yy, yx, xy = P("y", "y"), P("y", "x"), P("x", "y")
+        assert close(mi.P_yy[k, l], yy, rtol, 1e-13) and mi.P_yy[l, k] == mi.P_yy[k, l]
+        assert close(mi.Q[k, l], yx - xy, rtol, 1e-12) and mi.Q[l, k] == -mi.Q[k, l]
+        if len(pairs) > 1:
+            assert close(mi.P_xx[k, l], P("x", "x"), rtol, 1e-13)
+
+
+def test_many_modes_give_the_digits_of_each_pair_alone():
+    # every pair (and every mode's own P) stops at its own level, whatever else is computed
+    # with it: the 12-mode matrices equal, entry by entry, those of the modes two at a time
+    shapes = _many_modes(12)
+    mi = mode_integrals(shapes, 0.5)
+    for k, l in ((0, 1), (0, 5), (3, 4), (2, 11), (7, 9)):
+        I._cross_cached.cache_clear()
+        I._ND_CACHE.clear()
+        two = mode_integrals([shapes[k], shapes[l]], 0.5)
+        for f in ("P_yy", "P_xx", "Q"):
+            got = getattr(mi, f)[np.ix_([k, l], [k, l])]
+            np.testing.assert_allclose(got, getattr(two, f), rtol=1e-12, atol=1e-15)
+        one = shape_integrals(shapes[l], 0.5)
+        assert (mi.P_yy[l, l], mi.P_xx[l, l]) == (one.P_yy, one.P_xx)

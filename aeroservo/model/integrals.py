@@ -54,6 +54,7 @@ agree to 1e-14.
 
 from __future__ import annotations
 
+import collections
 import functools
 import math
 from dataclasses import dataclass
@@ -306,36 +307,67 @@ def _log_kernel(d):
     return np.log(2.0 * np.sin(0.5 * d))
 
 
-def _f_angle(shape, which, phi, dist_hp, level):
-    """``f_g(cos φ) = 2 ∫_{-Θ}^{Θ} G(t) ln(2 sin(|φ-t|/2)) dt`` for an array of ``φ``.
+def _shape_g(shape, which, eps, sin_t):
+    """``G = g(ε) sin t`` from precomputed ``ε = max(cos t, ε_hp+)`` and ``sin t`` (as
+    :func:`_flap_g`)."""
+    g = shape.u(eps) if which == "y" else shape.du(eps)
+    return g * sin_t
 
-    ``dist_hp`` is ``Θ - φ`` given exactly (positive on the flap, negative ahead of the
-    hinge).  On the flap the integral is split at ``t = φ``; each side is tanh-sinh with the
-    exact node distance ``d = |φ - t|`` in the kernel.
+
+_ROWS = 64  # outer nodes per block of the log integrals (bounds the memory)
+
+
+def _f_many(shapes, whiches, phi, dist_hp, level):
+    """``f_g(cos φ) = 2 ∫_{-Θ}^{Θ} G(t) ln(2 sin(|φ-t|/2)) dt`` for each shape and ``g``.
+
+    ``shapes`` share one hinge ``Θ``; ``whiches`` are ``'y'`` (``g = ū``) and/or ``'x'``
+    (``u_x``); ``dist_hp`` is ``Θ - φ`` given exactly (positive on the flap, negative ahead
+    of the hinge).  On the flap the integral is split at ``t = φ``; each side is tanh-sinh
+    with the exact node distance ``d = |φ - t|`` in the kernel.  The nodes, ``cos``, ``sin``
+    and kernel values depend on the hinge only, so they are computed once for all shapes,
+    in blocks of :data:`_ROWS` outer nodes.  Returns ``(len(shapes), len(whiches), n_φ)``.
     """
-    theta_hp = math.acos(shape.eps_hp)
+    eps_hp = shapes[0].eps_hp
+    theta_hp = math.acos(eps_hp)
+    lo = np.nextafter(eps_hp, 2.0)
     x, onep, onem, w = _tanh_sinh(level)
     phi = np.asarray(phi, dtype=float)[:, None]
     dist_hp = np.asarray(dist_hp, dtype=float)[:, None]
-    on = dist_hp[:, 0] > 0.0
-    out = np.empty(phi.shape[0])
-    if np.any(on):
-        p, dh = phi[on], dist_hp[on]
-        # left [-Θ, φ]: length Θ + φ = 2Θ - dh; d = L (1 - x)/2
+    out = np.empty((len(shapes), len(whiches), phi.shape[0]))
+    on = np.flatnonzero(dist_hp[:, 0] > 0.0)
+    for start in range(0, on.size, _ROWS):
+        rows = on[start : start + _ROWS]
+        p, dh = phi[rows], dist_hp[rows]
+        # left [-Θ, φ]: length L = Θ + φ = 2Θ - dh, d = L (1 - x)/2, t = φ - d;
+        # right [φ, Θ]: length dh, d = dh (1 + x)/2, t = φ + d
         L = 2.0 * theta_hp - dh
-        d = 0.5 * L * onem
-        total = (0.5 * L * w * _flap_g(shape, which, p - d) * _log_kernel(d)).sum(1)
-        # right [φ, Θ]: length dh; d = dh (1 + x)/2
-        d = 0.5 * dh * onep
-        total += (0.5 * dh * w * _flap_g(shape, which, p + d) * _log_kernel(d)).sum(1)
-        out[on] = 2.0 * total
-    if np.any(~on):
-        p, dh = phi[~on], -dist_hp[~on]
+        d_left, d_right = 0.5 * L * onem, 0.5 * dh * onep
+        sides = [
+            (0.5 * length * w, np.maximum(np.cos(t), lo), np.sin(t), _log_kernel(d))
+            for length, d, t in ((L, d_left, p - d_left), (dh, d_right, p + d_right))
+        ]
+        for i, shape in enumerate(shapes):
+            for j, which in enumerate(whiches):
+                (a1, e1, s1, k1), (a2, e2, s2, k2) = sides
+                total = (a1 * _shape_g(shape, which, e1, s1) * k1).sum(1)
+                total += (a2 * _shape_g(shape, which, e2, s2) * k2).sum(1)
+                out[i, j, rows] = 2.0 * total
+    off = np.flatnonzero(~(dist_hp[:, 0] > 0.0))
+    if off.size:
+        dh = -dist_hp[off]
         t = theta_hp * x
         d = dh + theta_hp * onem  # φ - t, exact near the hinge
-        G = _flap_g(shape, which, t)
-        out[~on] = 2.0 * (theta_hp * w * G * _log_kernel(d)).sum(1)
+        tw, kern = theta_hp * w, _log_kernel(d)
+        e, st = np.maximum(np.cos(t), lo), np.sin(t)
+        for i, shape in enumerate(shapes):
+            for j, which in enumerate(whiches):
+                out[i, j, off] = 2.0 * (tw * _shape_g(shape, which, e, st) * kern).sum(1)
     return out
+
+
+def _f_angle(shape, which, phi, dist_hp, level):
+    """``f_g(cos φ)`` of one shape for an array of ``φ`` (:func:`_f_many`)."""
+    return _f_many((shape,), (which,), phi, dist_hp, level)[0, 0]
 
 
 def _df_angle(shape, which, phi, dist_hp, level):
@@ -371,14 +403,55 @@ def _df_angle(shape, which, phi, dist_hp, level):
 
 def _P_level(shape, level):
     """``[P_yy, P_xx, P_yx, P_xy]`` with ``P_{g1 g2} = ∫_0^Θ G1(φ) f_{g2}(cos φ) dφ``."""
-    theta_hp = math.acos(shape.eps_hp)
-    x, onep, onem, w = _tanh_sinh(level)
-    phi = 0.5 * theta_hp * onep  # outer nodes on [0, Θ]
-    dist = 0.5 * theta_hp * onem  # Θ - φ, exact
-    wt = 0.5 * theta_hp * w
-    Gy, Gx = _flap_g(shape, "y", phi), _flap_g(shape, "x", phi)
-    fy, fx = _f_angle(shape, "y", phi, dist, level), _f_angle(shape, "x", phi, dist, level)
-    return np.array([wt @ (Gy * fy), wt @ (Gx * fx), wt @ (Gy * fx), wt @ (Gx * fy)])
+    return _P_levels((shape,), level)[0]
+
+
+def _P_levels(shapes, level):
+    """:func:`_P_level` of shapes sharing one hinge, ``(n, 4)``: the outer nodes and the
+    kernel are computed once (the pair rule of :func:`_cross_panels` with ``Θ_l = Θ_k``)."""
+    theta_hp = math.acos(shapes[0].eps_hp)
+    panels = _cross_panels(theta_hp, theta_hp, level)
+    f = _f_many(shapes, "yx", panels[0][0], panels[0][1], level)
+    return np.array(
+        [
+            _pair_value(
+                panels,
+                [(_flap_g(sh, "y", panels[0][0]), _flap_g(sh, "x", panels[0][0]))],
+                [(f[i, 0], f[i, 1])],
+            )
+            for i, sh in enumerate(shapes)
+        ]
+    )
+
+
+def _converge_many(keys, evaluate, sampled):
+    """Per key, :func:`_converged`'s level loop, all keys at once.
+
+    ``evaluate(level, active)`` returns ``{key: value}`` for the still active keys (so the
+    work shared between keys is done once per level); ``sampled(key)`` says whether the key
+    involves a :class:`~aeroservo.model.shapes.SampledShape` (tolerance 1e-9, level <= 7).
+    Each key stops at its own level, as it would alone.
+    """
+    out, prev, active = {}, {}, list(keys)
+    for level in range(_TS_START, _TS_MAX + 1):
+        values = evaluate(level, active)
+        still = []
+        for key in active:
+            cur = values[key]
+            tol = _TOL_LOG_SAMPLED if sampled(key) else _TOL_LOG
+            max_level = _TS_MAX_SAMPLED if sampled(key) else _TS_MAX
+            if level > _TS_START and (
+                np.max(np.abs(cur - prev[key])) <= tol * max(np.max(np.abs(cur)), 1e-300)
+                or level >= max_level
+            ):
+                out[key] = cur
+            else:
+                prev[key] = cur
+                still.append(key)
+        active = still
+        if not active:
+            break
+    return out
 
 
 def _converged(shape, func):
@@ -390,16 +463,7 @@ def _converged(shape, func):
     which is about the interpolation error of a spline through ~100 samples anyway.
     """
     sampled = isinstance(shape, SampledShape)
-    tol = _TOL_LOG_SAMPLED if sampled else _TOL_LOG
-    max_level = _TS_MAX_SAMPLED if sampled else _TS_MAX
-    prev = func(_TS_START)
-    for level in range(_TS_START + 1, max_level + 1):
-        cur = func(level)
-        scale = max(np.max(np.abs(cur)), 1e-300)
-        if np.max(np.abs(cur - prev)) <= tol * scale:
-            return cur
-        prev = cur
-    return cur
+    return _converge_many([0], lambda level, _: {0: func(level)}, lambda _: sampled)[0]
 
 
 # --------------------------------------------------------------------------------------------
@@ -407,11 +471,50 @@ def _converged(shape, func):
 # --------------------------------------------------------------------------------------------
 
 
-@_cached
+def _nondimensional_uncached(shapes):
+    """``[(single integrals, [P_yy, P_xx])]`` of shapes sharing one hinge (the ``P`` of all
+    of them at once, each converged at its own level)."""
+
+    def evaluate(level, active):
+        return dict(zip(active, _P_levels([shapes[i] for i in active], level)[:, :2]))
+
+    P = _converge_many(range(len(shapes)), evaluate, lambda i: isinstance(shapes[i], SampledShape))
+    return [(_single_integrals(sh), P[i]) for i, sh in enumerate(shapes)]
+
+
+#: Nondimensional integrals by (hashable, frozen) shape, oldest first; at most 512 shapes.
+_ND_CACHE = collections.OrderedDict()
+_ND_MAX = 512
+
+
+def _nondimensional_many(shapes):
+    """:func:`_nondimensional` of several shapes; those not cached are computed together,
+    grouped by hinge (:func:`_nondimensional_uncached`)."""
+    found, todo = {}, {}
+    for i, sh in enumerate(shapes):
+        try:
+            hit = _ND_CACHE.get(sh)
+        except TypeError:  # unhashable: computed, not kept
+            hit = None
+        if hit is not None:
+            found[i] = hit
+        else:
+            todo.setdefault(sh.eps_hp, []).append(i)
+    for group in todo.values():
+        for i, value in zip(group, _nondimensional_uncached([shapes[i] for i in group])):
+            found[i] = value
+            try:
+                _ND_CACHE[shapes[i]] = value
+            except TypeError:
+                continue
+            while len(_ND_CACHE) > _ND_MAX:
+                _ND_CACHE.popitem(last=False)
+    return [found[i] for i in range(len(shapes))]
+
+
 def _nondimensional(shape):
-    single = _single_integrals(shape)
-    P = _converged(shape, lambda lev: _P_level(shape, lev)[:2])
-    return single, P
+    """``(single integrals, [P_yy, P_xx])`` of one shape, cached."""
+    return _nondimensional_many([shape])[0]
 
 
 def shape_integrals(shape, b) -> ShapeIntegrals:
@@ -592,43 +695,94 @@ def _bases(shapes):
     return bases, T
 
 
-def _P_cross_level(sk, sl, level):
-    """``[P_yy, P_xx, P_yx, P_xy]`` of the pair (outer shape ``sk``, inner ``sl``).
+def _cross_panels(tk, tl, level):
+    """Outer nodes ``(φ, Θ_l - φ, weight)`` of the pair integral on ``[0, Θ_k]``, by panel.
 
-    ``P_{g1 g2} = ∫_0^{Θ_k} G1_k(φ) f_{g2, l}(cos φ) dφ``; the outer integral is split at the
-    inner hinge ``Θ_l`` when it lies on the outer flap (where ``f_l`` has its logarithmic
-    point), with the distance ``Θ_l - φ`` carried exactly.
+    The outer integral is split at the inner hinge ``Θ_l`` when it lies on the outer flap
+    (where ``f_l`` has its logarithmic point), with the distance ``Θ_l - φ`` carried exactly.
+    The nodes depend on the two hinges only, so every pair of modes with these hinges
+    shares them (and each inner mode's ``f`` at them).
     """
-    tk, tl = math.acos(sk.eps_hp), math.acos(sl.eps_hp)
     x, onep, onem, w = _tanh_sinh(level)
-    panels = []
     if tl >= tk:
         dist = 0.5 * tk * onem if tl == tk else tl - 0.5 * tk * onep
-        panels.append((0.5 * tk * onep, dist, 0.5 * tk * w))
-    else:
-        panels.append((0.5 * tl * onep, 0.5 * tl * onem, 0.5 * tl * w))
-        L = tk - tl
-        panels.append((tl + 0.5 * L * onep, -0.5 * L * onep, 0.5 * L * w))
+        return [(0.5 * tk * onep, dist, 0.5 * tk * w)]
+    L = tk - tl
+    return [
+        (0.5 * tl * onep, 0.5 * tl * onem, 0.5 * tl * w),
+        (tl + 0.5 * L * onep, -0.5 * L * onep, 0.5 * L * w),
+    ]
+
+
+def _pair_value(panels, g, f):
+    """``[P_yy, P_xx, P_yx, P_xy]`` of one pair from the outer mode's ``G`` and the inner
+    mode's ``f`` at the shared nodes (``P_{g1 g2} = ∫_0^{Θ_k} G1_k(φ) f_{g2, l}(cos φ) dφ``)."""
     out = np.zeros(4)
-    for phi, dist, wt in panels:
-        Gy, Gx = _flap_g(sk, "y", phi), _flap_g(sk, "x", phi)
-        fy, fx = _f_angle(sl, "y", phi, dist, level), _f_angle(sl, "x", phi, dist, level)
+    for (_, _, wt), (Gy, Gx), (fy, fx) in zip(panels, g, f):
         out += [wt @ (Gy * fy), wt @ (Gx * fx), wt @ (Gy * fx), wt @ (Gx * fy)]
     return out
 
 
-@_cached
+def _cross_group(bases, tk, tl, pairs):
+    """``{(k, l): [P_yy, P_xx, P_yx, P_xy]}`` of the pairs (outer ``k``, inner ``l``) whose
+    hinges are ``Θ_k = tk``, ``Θ_l = tl``.
+
+    Each inner mode's ``f`` and each outer mode's ``G`` is evaluated once per tanh-sinh level
+    for all pairs (the cost grows with the number of modes, not of pairs); each pair stops at
+    its own level (:func:`_converge_many`).
+    """
+
+    def evaluate(level, active):
+        panels = _cross_panels(tk, tl, level)
+        inner = sorted({l for _, l in active})
+        fs = [_f_many([bases[l] for l in inner], "yx", phi, d, level) for phi, d, _ in panels]
+        f = {l: [(fp[i, 0], fp[i, 1]) for fp in fs] for i, l in enumerate(inner)}
+        g = {
+            k: [(_flap_g(bases[k], "y", phi), _flap_g(bases[k], "x", phi)) for phi, _, _ in panels]
+            for k in sorted({k for k, _ in active})
+        }
+        return {(k, l): _pair_value(panels, g[k], f[l]) for k, l in active}
+
+    def sampled(pair):
+        return any(isinstance(bases[i], SampledShape) for i in pair)
+
+    return _converge_many(pairs, evaluate, sampled)
+
+
+def _cross_uncached(bases):
+    """The cross integrals of every pair ``k < l`` of ``bases``: ``(4, nb, nb)`` with
+    ``[P_yy, P_xx, P_yx, P_xy][k, l]`` (outer mode ``k``) above the diagonal, zeros elsewhere.
+    Pairs are grouped by their two hinges (:func:`_cross_group`)."""
+    nb = len(bases)
+    theta = [math.acos(s.eps_hp) for s in bases]
+    groups = {}
+    for k in range(nb):
+        for l in range(k + 1, nb):
+            groups.setdefault((theta[k], theta[l]), []).append((k, l))
+    out = np.zeros((4, nb, nb))
+    for (tk, tl), pairs in groups.items():
+        for (k, l), v in _cross_group(bases, tk, tl, pairs).items():
+            out[:, k, l] = v
+    out.flags.writeable = False
+    return out
+
+
+_cross_cached = functools.lru_cache(maxsize=32)(_cross_uncached)
+
+
+def _cross_all(bases):
+    """:func:`_cross_uncached`, kept per (hashable) tuple of shapes: a sweep shares them."""
+    bases = tuple(bases)
+    try:
+        hash(bases)
+    except TypeError:
+        return _cross_uncached(bases)
+    return _cross_cached(bases)
+
+
 def _cross(sk, sl):
-    sampled = isinstance(sk, SampledShape) or isinstance(sl, SampledShape)
-    tol = _TOL_LOG_SAMPLED if sampled else _TOL_LOG
-    max_level = _TS_MAX_SAMPLED if sampled else _TS_MAX
-    prev = _P_cross_level(sk, sl, _TS_START)
-    for level in range(_TS_START + 1, max_level + 1):
-        cur = _P_cross_level(sk, sl, level)
-        if np.max(np.abs(cur - prev)) <= tol * max(np.max(np.abs(cur)), 1e-300):
-            break
-        prev = cur
-    return cur
+    """``[P_yy, P_xx, P_yx, P_xy]`` of one pair (outer ``sk``, inner ``sl``)."""
+    return _cross_all((sk, sl))[:, 0, 1]
 
 
 def mode_integrals(shapes, b) -> ModeIntegrals:
@@ -649,18 +803,15 @@ def mode_integrals(shapes, b) -> ModeIntegrals:
     shapes = tuple(shapes)
     bases, T = _bases(shapes)
     nb = len(bases)
+    _nondimensional_many(bases)  # the bases' own integrals, computed together (cached)
     single = np.array(
         [[getattr(shape_integrals(s, b), f) for f in _SINGLE_FIELDS] for s in bases]
     )  # (nb, 6)
-    Pyy, Pxx, Q = np.zeros((nb, nb)), np.zeros((nb, nb)), np.zeros((nb, nb))
+    yy, xx, yx, xy = _cross_all(bases) if nb > 1 else np.zeros((4, nb, nb))
+    Pyy, Pxx, Q = yy + yy.T, xx + xx.T, (yx - xy) - (yx - xy).T
     for k, sk in enumerate(bases):
         I = shape_integrals(sk, b)
         Pyy[k, k], Pxx[k, k] = I.P_yy, I.P_xx
-        for l in range(k + 1, nb):
-            yy, xx, yx, xy = _cross(sk, bases[l])
-            Pyy[k, l] = Pyy[l, k] = yy
-            Pxx[k, l] = Pxx[l, k] = xx
-            Q[k, l], Q[l, k] = yx - xy, xy - yx
     if nb == len(shapes) and np.array_equal(T, np.eye(nb)):
         vals = single.T
         P = (Pyy, Pxx, Q)
