@@ -6,15 +6,25 @@ integrals at ``ε_p = -0.8`` and ``-0.029`` for ``N = 50 ... 2000`` chord points
 (:func:`aeroservo.model.integrals.discretized_integrals`) against the exact values
 (:func:`aeroservo.model.integrals.shape_integrals`), and the time per call of each method.
 
-Run:  python benchmarks/bench_integrals.py
+Many flap modes (``modes``): :func:`aeroservo.model.integrals.mode_integrals` of
+``n = 10, 30, 100`` polynomial modes (degree 1-4, random coefficients, one hinge or three),
+caches cleared, against the same integrals one pair and one mode at a time; the ratio is
+pairwise / shared time, and the largest difference of the two results (the same digits).
+Before the modes shared their evaluation, 30 modes took 31.5 s and 100 modes 368 s on the
+development machine (1.1 s and 1.7 s after, the same digits).
+
+Run:  python benchmarks/bench_integrals.py [chord|modes]
 """
 
 from __future__ import annotations
 
+import sys
 import time
 
+import numpy as np
+
 from aeroservo.model import integrals as I
-from aeroservo.model.shapes import cubic_flap, hinged_flap
+from aeroservo.model.shapes import PolynomialShape, cubic_flap, hinged_flap
 
 N_LIST = (50, 100, 200, 500, 1000, 2000)
 SHAPE_FIELDS = ("H_y", "H_dydx", "F_dydx", "F_y", "G_dydx", "G_y", "P_yy", "P_xx")
@@ -61,7 +71,7 @@ def bench(name, shape, b):
         print(f"{n:>5} " + " ".join(f"{v:13.2e}" for v in row))
 
     print("\ntime per call")
-    t = time_per_call(lambda: I._nondimensional.__wrapped__(shape))
+    t = time_per_call(lambda: I._nondimensional_uncached([shape]))
     print(f"  shape_integrals, exact (uncached)       {t * 1e3:9.3f} ms")
     t = time_per_call(lambda: I.shape_integrals(shape, b))
     print(f"  shape_integrals, exact (cached)         {t * 1e6:9.3f} us")
@@ -73,10 +83,65 @@ def bench(name, shape, b):
         print(f"  discretized, N = {n:4d}: shape {t * 1e3:9.3f} ms, sensor {ts * 1e3:7.3f} ms")
 
 
-def main():
-    bench("reference cubic flap cubic_flap(0.8)", cubic_flap(0.8), 0.5)
-    bench("rigid hinged flap hinged_flap(0.6)", hinged_flap(0.6), 0.5)
+def many_modes(n, hinges):
+    """``n`` polynomial modes of degree 1-4 with random coefficients on ``hinges``."""
+    rng = np.random.default_rng(7)
+    return [
+        PolynomialShape(hinges[j % len(hinges)], (0.0,) + tuple(rng.uniform(-1, 1, 1 + j % 4)))
+        for j in range(n)
+    ]
+
+
+def _clear():
+    I._ND_CACHE.clear()
+    I._cross_cached.cache_clear()
+
+
+def pairwise(shapes):
+    """``[P_yy, P_xx, Q]`` with every mode and every pair integrated on its own."""
+    n = len(shapes)
+    Pyy, Pxx, Q = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+    for k, sk in enumerate(shapes):
+        (_, (Pyy[k, k], Pxx[k, k])) = I._nondimensional_uncached([sk])[0]
+        for l in range(k + 1, n):
+            yy, xx, yx, xy = I._cross_uncached((sk, shapes[l]))[:, 0, 1]
+            Pyy[k, l] = Pyy[l, k] = yy
+            Pxx[k, l] = Pxx[l, k] = xx
+            Q[k, l], Q[l, k] = yx - xy, xy - yx
+    return Pyy, Pxx, Q
+
+
+def bench_modes(sizes=(10, 30, 100), pairwise_up_to=30):
+    print("\n=== many flap modes: mode_integrals, caches cleared ===")
+    print(
+        f"{'modes':>5} {'hinges':>6} {'shared [s]':>10} {'pairwise [s]':>12} {'ratio':>7} "
+        f"{'max |diff|':>10}"
+    )
+    for n in sizes:
+        for hinges in ((0.6,), (0.6, 0.75, 0.4)):
+            shapes = many_modes(n, hinges)
+            _clear()
+            t0 = time.perf_counter()
+            mi = I.mode_integrals(shapes, 0.5)
+            shared = time.perf_counter() - t0
+            row = f"{n:>5} {len(hinges):>6} {shared:>10.2f}"
+            if n <= pairwise_up_to:
+                t0 = time.perf_counter()
+                ref = pairwise(shapes)
+                alone = time.perf_counter() - t0
+                diff = max(np.max(np.abs(a - b)) for a, b in zip((mi.P_yy, mi.P_xx, mi.Q), ref))
+                row += f" {alone:>12.2f} {alone / shared:>7.1f} {diff:>10.1e}"
+            print(row)
+
+
+def main(argv):
+    what = argv[1:] or ["chord", "modes"]
+    if "chord" in what:
+        bench("reference cubic flap cubic_flap(0.8)", cubic_flap(0.8), 0.5)
+        bench("rigid hinged flap hinged_flap(0.6)", hinged_flap(0.6), 0.5)
+    if "modes" in what:
+        bench_modes()
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv)
