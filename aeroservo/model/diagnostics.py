@@ -126,17 +126,46 @@ def _frequencies(model):
     return [(n, w) for n, w in freqs if w > 0]
 
 
+def _names(named):
+    """``heave, flap modes 3-5, 9`` from ``[(name, ...)]`` (runs of flap modes joined)."""
+    plain, modes = [], []
+    for name, _ in named:
+        if name.startswith("flap mode "):
+            modes.append(int(name.rsplit(" ", 1)[1]))
+        else:
+            plain.append(name)
+    runs = []
+    for j in modes:
+        if runs and j == runs[-1][1] + 1:
+            runs[-1][1] = j
+        else:
+            runs.append([j, j])
+    if runs:
+        text = ", ".join(f"{a}" if a == z else f"{a}-{z}" for a, z in runs)
+        plain.append(("flap mode " if len(modes) == 1 else "flap modes ") + text)
+    return ", ".join(plain)
+
+
 def _k_reasons(model, U_min, U_max):
     b, out = model.section.b, []
     k_lo, k_hi = K_RANGE
-    for name, w in _frequencies(model):
+    high = [(name, w) for name, w in _frequencies(model) if w * b / U_min > k_hi]
+    if len(high) > 3:  # many flap modes: one sentence, not one per mode
+        ws = [w for _, w in high]
+        out.append(
+            f"reduced frequency out of range: {len(high)} frequencies ({_names(high)}, "
+            f"{min(ws):.4g} to {max(ws):.4g} rad/s) have k = omega b/U0 = "
+            f"{min(ws) * b / U_min:.3g} to {max(ws) * b / U_min:.3g} at U0 = {U_min:.4g} m/s, "
+            f"above {k_hi:g} (the lag fit and the speed pencil are extrapolated there)"
+        )
+        high = []
+    for name, w in high:
         k = w * b / U_min
-        if k > k_hi:
-            out.append(
-                f"reduced frequency out of range: the {name} frequency {w:.4g} rad/s has "
-                f"k = omega b/U0 = {k:.3g} at U0 = {U_min:.4g} m/s, above {k_hi:g} (the lag "
-                "fit and the speed pencil are extrapolated there)"
-            )
+        out.append(
+            f"reduced frequency out of range: the {name} frequency {w:.4g} rad/s has "
+            f"k = omega b/U0 = {k:.3g} at U0 = {U_min:.4g} m/s, above {k_hi:g} (the lag "
+            "fit and the speed pencil are extrapolated there)"
+        )
     k = model.section.omega_alpha * b / U_max
     if k < k_lo:
         out.append(
