@@ -24,7 +24,7 @@ from .._checks import check_int, check_nonnegative, check_real, check_scalar
 from .beam import BeamTable, beam_modes
 from .interface import ModelBase
 
-__all__ = ["RotorModel"]
+__all__ = ["RotorModel", "BladeData"]
 
 
 def _as_rotor_speeds(Omega):
@@ -51,8 +51,9 @@ class RotorModel(ModelBase):
         Blade pitch [rad].
     edgewise : bool or None
         Edge bending included; ``None``: when the table has ``EI_edge``.
-    damping : float or array_like
-        Modal structural damping ratio [-] of each kept mode (>= 0).
+    damping : float, array_like or dict
+        Modal structural damping ratio [-] of every kept mode, of each, or per kind
+        (``{'flap': ..., 'edge': ..., 'torsion': ...}``; a kind not given: 0).
     rated_speed : float or None
         Rated rotor speed [rad/s], for the ratios of a Campbell diagram.
     name : str
@@ -63,7 +64,7 @@ class RotorModel(ModelBase):
     n_elements: int = 40
     pitch: float = 0.0
     edgewise: bool | None = None
-    damping: float | np.ndarray = 0.0
+    damping: float | np.ndarray | dict = 0.0
     rated_speed: float | None = None
     name: str = ""
 
@@ -80,11 +81,22 @@ class RotorModel(ModelBase):
             object.__setattr__(self, "edgewise", self.table.EI_edge is not None)
         if not isinstance(self.edgewise, (bool, np.bool_)):
             raise TypeError(f"edgewise must be True, False or None, got {self.edgewise!r}")
-        z = np.broadcast_to(
-            np.asarray(check_real("damping", self.damping), dtype=float), (self.n_modes,)
-        )
-        check_nonnegative("damping", z)
-        object.__setattr__(self, "damping", z.copy())
+        if isinstance(self.damping, dict):
+            bad = set(self.damping) - {"flap", "edge", "torsion"}
+            if bad:
+                raise ValueError(
+                    f"damping keys must be 'flap', 'edge', 'torsion', got {sorted(bad)}"
+                )
+            for k, v in self.damping.items():
+                check_nonnegative(f"damping[{k!r}]", check_scalar(f"damping[{k!r}]", v))
+        else:
+            z = np.asarray(check_real("damping", self.damping), dtype=float)
+            if z.ndim > 1 or (z.ndim == 1 and z.size != self.n_modes):
+                raise ValueError(
+                    f"damping must be one ratio or {self.n_modes} (one per mode), got {self.damping!r}"
+                )
+            check_nonnegative("damping", z)
+            object.__setattr__(self, "damping", np.broadcast_to(z, (self.n_modes,)).copy())
         if self.rated_speed is not None:
             v = float(check_scalar("rated_speed", self.rated_speed))
             if not (math.isfinite(v) and v > 0):
@@ -131,9 +143,17 @@ class RotorModel(ModelBase):
         w0 = self.modes.frequencies
         K2, G, _ = self._reduced
         M = np.broadcast_to(np.eye(n), (Om.size, n, n)).copy()
-        C = np.diag(2 * self.damping * np.abs(w0))[None] + Om[:, None, None] * G[None]
+        C = np.diag(2 * self.damping_ratios * np.abs(w0))[None] + Om[:, None, None] * G[None]
         K = np.diag(w0**2)[None] + Om[:, None, None] ** 2 * K2[None]
         return M, C, K
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """The structural damping ratio of each kept mode [-] (a dict maps by kind)."""
+        if isinstance(self.damping, dict):
+            kinds = [n.split()[1] for n in self.modes.names]
+            return np.array([float(self.damping.get(k, 0.0)) for k in kinds])
+        return self.damping
 
     # ------------------------------------------------------------------ contract
     @property
@@ -221,3 +241,42 @@ class RotorModel(ModelBase):
     def tip_radius(self) -> float:
         """Distance of the tip from the rotation axis [m]."""
         return float(self.table.radius[-1])
+
+
+@dataclass(frozen=True)
+class BladeData:
+    """A blade read from public data: its table, operating data and the assumptions made.
+
+    Parameters
+    ----------
+    table : BeamTable
+    rated_speed : float or None
+        Rated rotor speed [rad/s].
+    damping : dict
+        Structural damping ratio [-] per kind of mode (``'flap'``, ``'edge'``, ``'torsion'``).
+    notes : tuple of str
+        Every assumption the reader made and every coupling it dropped (docs/rotor.md §6).
+    source : str
+        Where the data came from.
+    name : str
+    """
+
+    table: BeamTable
+    rated_speed: float | None = None
+    damping: dict = dataclasses.field(default_factory=dict)
+    notes: tuple = ()
+    source: str = ""
+    name: str = ""
+
+    def model(self, **kw) -> RotorModel:
+        """A :class:`RotorModel` of this blade.
+
+        Parameters
+        ----------
+        **kw
+            Other fields of :class:`RotorModel` (``n_modes``, ``pitch``, ...).
+        """
+        kw.setdefault("rated_speed", self.rated_speed)
+        kw.setdefault("damping", dict(self.damping))
+        kw.setdefault("name", self.name)
+        return RotorModel(self.table, **kw)
