@@ -120,11 +120,17 @@ def plot_campbell(result, ax=None, per_rev=None, hz=True, damping=True):
                 axes[0].annotate(
                     f"{p}P", (x[-1], p * Om[-1] * scale), color="0.4", fontsize="small"
                 )
-        for name, val in getattr(result, "markers", {}).items():
+        for name, val in result.markers.items():
             for a in axes:
                 a.axvline(val * 30 / np.pi if hz else val, color="0.3", lw=0.9, ls="--")
             axes[0].annotate(
-                name, (val * 30 / np.pi if hz else val, 0.02 * top), rotation=90, fontsize="small"
+                name,
+                (val * 30 / np.pi if hz else val, 0.98 * top),
+                rotation=90,
+                fontsize="small",
+                ha="right",
+                va="top",
+                color="0.3",
             )
         axes[0].set_ylim(0, top)
         axes[0].set_xlabel(r"rotor speed $\Omega$ [rpm]" if hz else r"rotor speed $\Omega$ [rad/s]")
