@@ -315,6 +315,15 @@ def _tension(table, xg):
     return (simpson(xs, r[j + 1]) + tail[j + 1]).reshape(xg.shape)
 
 
+def _mesh(r, n_elements):
+    """Nodes: ``n_elements`` equal elements on ``[r[0], r[-1]]`` with every station of ``r``
+    added (a uniform node closer than 1 % of an element to a station gives way to it)."""
+    uniform = np.linspace(r[0], r[-1], n_elements + 1)
+    h = (r[-1] - r[0]) / n_elements
+    near = np.min(np.abs(uniform[:, None] - r[None, :]), axis=1) < 0.01 * h
+    return np.union1d(uniform[~near], r)
+
+
 def beam_matrices(table, n_elements=40, pitch=0.0, edgewise=False) -> BeamMatrices:
     """Assemble the clamped beam's finite-element matrices (docs/rotor.md §3).
 
@@ -322,7 +331,8 @@ def beam_matrices(table, n_elements=40, pitch=0.0, edgewise=False) -> BeamMatric
     ----------
     table : BeamTable
     n_elements : int
-        Equal elements along ``r[0]..r[-1]`` (>= 1).
+        Equal elements along ``r[0]..r[-1]`` (>= 1); the table's stations are added as
+        nodes (:func:`_mesh`), so the piecewise-linear properties are integrated exactly.
     pitch : float
         Blade pitch [rad], added to the twist.
     edgewise : bool
@@ -340,7 +350,8 @@ def beam_matrices(table, n_elements=40, pitch=0.0, edgewise=False) -> BeamMatric
         raise ValueError(f"pitch must be finite [rad], got {pitch!r}")
     if edgewise and table.EI_edge is None:
         raise ValueError("edgewise=True needs the table's EI_edge (edgewise bending stiffness)")
-    nodes = np.linspace(table.r[0], table.r[-1], ne + 1)
+    nodes = _mesh(table.r, ne)
+    ne = nodes.size - 1
     h = np.diff(nodes)
     xg = nodes[:-1, None] + h[:, None] * _GX[None, :]
     wh = h[:, None] * _GW[None, :]
@@ -588,8 +599,8 @@ def beam_modes(
     ----------
     table : BeamTable
     n_elements : int
-        Equal finite elements (>= 1); 40 converge the first modes of a smooth table to
-        about 1e-4 (torsion is the slowest, linear elements).
+        Equal finite elements (>= 1), the table's stations added as nodes; 40 converge the
+        first modes to about 1e-4 (torsion is the slowest, linear elements).
     n_modes : int or None
         Modes kept (lowest first); ``None`` keeps all.
     rotor_speed : float
