@@ -18,7 +18,7 @@ from scipy.optimize import linear_sum_assignment
 
 from .._checks import check_int, check_real
 from .._io import ResultMixin
-from ..model.rotor import RotorModel
+from ..model.rotor import RotorAeroModel, RotorModel
 
 __all__ = ["CampbellResult", "campbell"]
 
@@ -46,7 +46,8 @@ class CampbellResult(ResultMixin):
     tip_radius : float or None
         Tip radius [m] (tip speeds of the onsets).
     onsets : list of dict
-        Flutter onsets: ``mode``, ``Omega`` [rad/s], ``rpm``, ``frequency`` [rad/s],
+        Onsets, lowest first: ``kind`` (``'flutter'``, or ``'divergence'`` where the branch's
+        frequency is zero), ``mode``, ``Omega`` [rad/s], ``rpm``, ``frequency`` [rad/s],
         ``tip_speed`` [m/s], ``ratio_to_rated``.
     min_mac : ndarray, shape (k - 1, n)
         MAC between each branch's neighbouring eigenvectors (near 1: well tracked).
@@ -71,7 +72,7 @@ class CampbellResult(ResultMixin):
         if self.rated_speed is not None:
             out["rated"] = self.rated_speed
         for o in self.onsets[:1]:
-            out[f"flutter ({o['mode']})"] = o["Omega"]
+            out[f"{o['kind']} ({o['mode']})"] = o["Omega"]
         return out
 
     def _table_rows(self) -> list:
@@ -148,6 +149,9 @@ def _onsets(Om, zeta, freqs, names, rated, tip):
                 f_f = float(freqs[i, j] + t * (freqs[i + 1, j] - freqs[i, j]))
                 out.append(
                     {
+                        "kind": "divergence"
+                        if abs(f_f) < 1e-9 * max(abs(Om_f), 1.0)
+                        else "flutter",
                         "mode": name,
                         "Omega": Om_f,
                         "rpm": Om_f * 30 / math.pi,
@@ -232,7 +236,7 @@ def campbell(
     ev = np.take_along_axis(lam, idx, axis=1)
     freqs = ev.imag
     zeta = -ev.real / np.where(np.abs(ev) > 0, np.abs(ev), 1.0)
-    own = isinstance(model, RotorModel)
+    own = isinstance(model, (RotorModel, RotorAeroModel))
     rated = rated_speed if rated_speed is not None or not own else model.rated_speed
     tip = model.tip_radius if own else tip_radius
     return CampbellResult(

@@ -21,10 +21,11 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import check_int, check_nonnegative, check_real, check_scalar
-from .beam import BeamTable, beam_modes
+from .beam import BeamTable, beam_modes, ordinal
 from .interface import ModelBase
+from .wing import WingModel
 
-__all__ = ["RotorModel", "BladeData"]
+__all__ = ["RotorModel", "BladeData", "RotorAeroModel", "rotor_aero_model"]
 
 
 def _as_rotor_speeds(Omega):
@@ -280,3 +281,179 @@ class BladeData:
         kw.setdefault("damping", dict(self.damping))
         kw.setdefault("name", self.name)
         return RotorModel(self.table, **kw)
+
+
+class _AtRadius:
+    """A strip's section model whose signal rows are taken at the local speed ``Ω x``: the
+    wing's rows at "speed" Ω become the rotor strip's at ``W = Ω x`` (docs/rotor.md (R9))."""
+
+    def __init__(self, model, radius):
+        self._model, self._radius = model, float(radius)
+
+    def rows(self, U):
+        return self._model.rows(np.asarray(U, dtype=float) * self._radius)
+
+    def __getattr__(self, name):
+        return getattr(self._model, name)
+
+
+@dataclass(frozen=True)
+class RotorAeroModel(WingModel):
+    """A rotating blade in still air: the wing's strips at ``W = Ω x`` on the beam's modes,
+    with the centrifugal stiffness, ``E(Ω) ẋ = A(Ω) x + B(Ω) u`` (docs/rotor.md §4).
+
+    Built by :func:`rotor_aero_model`; the fields are :class:`~aeroservo.model.wing.WingModel`'s
+    and ``hub_radius`` [m], ``centrifugal`` (``Φᵀ K2 Φ``, per Ω², of the modes) and
+    ``rated_speed`` [rad/s].
+    """
+
+    hub_radius: float = 0.0
+    centrifugal: np.ndarray | None = None
+    rated_speed: float | None = None
+
+    parameter = "Omega"
+    parameter_unit = "rad/s"
+
+    @property
+    def label(self) -> str:
+        """The model's name (default ``'blade in still air'``)."""
+        return self.name or "blade in still air"
+
+    @property
+    def tip_radius(self) -> float:
+        """Distance of the tip from the rotation axis [m]."""
+        return self.hub_radius + self.table.length
+
+    @property
+    def dof_names(self) -> tuple:
+        """The modes named as the beam's (``'1st flap'``, ``'1st torsion'``, ...), then the
+        flap coordinates."""
+        kinds = {"bending": "flap", "torsion": "torsion", "edge": "edge"}
+        out = []
+        for name in self.modes.names:
+            kind, _, n = name.partition(" ")
+            out.append(
+                f"{ordinal(int(n))} {kinds[kind]}" if kind in kinds and n.isdigit() else name
+            )
+        return tuple(out) + tuple(super().dof_names[self.nm :])
+
+    def radius(self, r):
+        """Distance from the rotation axis [m] of span stations ``r`` [m] (root at 0).
+
+        Parameters
+        ----------
+        r : array_like
+        """
+        return self.hub_radius + np.asarray(r, dtype=float)
+
+    @cached_property
+    def _strip_models(self):
+        base = super()._strip_models
+        return tuple(_AtRadius(m, self.radius(x)) for m, x in zip(base, self.strips.r))
+
+    @cached_property
+    def _wake_half_chords(self):
+        # a wake's rate W/b = Ω x/b: the half chord seen at "speed" Ω is b/x
+        b = [sm.section.b / sm._radius for sm in self._strip_models]
+        extra = [
+            self.section_at(self.controllers[i].r).b / self.radius(self.controllers[i].r)
+            for i in self._wake_sensors
+        ]
+        return b + extra
+
+    def _sensor_row(self, i, U):
+        return super()._sensor_row(
+            i, np.asarray(U, dtype=float) * self.radius(self.controllers[i].r)
+        )
+
+    @cached_property
+    def _U_ref(self):
+        return super()._U_ref / self.tip_radius
+
+    def descriptor(self, U):
+        """``E ẋ = A x + B u`` at rotor speeds Ω = ``U`` [rad/s] (docs/rotor.md (R9)).
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Rotor speeds Ω [rad/s], > 0.
+
+        Returns
+        -------
+        E, A, B : ndarray
+        """
+        Om = _as_rotor_speeds(U)
+        if np.any(Om <= 0):
+            raise ValueError(f"rotor speeds Omega must be > 0 rad/s with aerodynamics, got {U!r}")
+        E, A, B = super().descriptor(Om)
+        if self.centrifugal is not None:
+            nm, nq = self.nm, self.nq
+            A[:, :nm, nq : nq + nm] -= Om[:, None, None] ** 2 * self.centrifugal[None]
+        return E, A, B
+
+    def divergence_speed(self):
+        """Not computed for a rotor (None): the Campbell diagram's onsets give it."""
+        return None
+
+    def frequency_matrix(self, U, s, lift=None):
+        """Not available for the rotor (the strips' speeds differ).
+
+        Parameters
+        ----------
+        U : float
+        s : complex
+        lift : None or IndicialSet
+        """
+        raise NotImplementedError(
+            f"{self.label!r}: the exact frequency-domain matrix is not implemented for a "
+            "rotor (each strip has its own speed)"
+        )
+
+
+def rotor_aero_model(
+    table, n_modes=6, n_elements=40, pitch=0.0, edgewise=None, damping=0.0, rated_speed=None, **kw
+):
+    """A rotating blade in still air with the wing's strip aerodynamics (docs/rotor.md §4).
+
+    The beam's non-rotating modes (flap ``w`` and twist ``θ`` carry the strips' loads, the
+    edgewise motion none: no drag in still air), their centrifugal stiffness ``Φᵀ K2 Φ`` and
+    structural damping, and strips at the local speed ``W = Ω x``, no induction.
+
+    Parameters
+    ----------
+    table : BeamTable
+    n_modes, n_elements : int
+    pitch : float
+        Blade pitch [rad].
+    edgewise : bool or None
+        Edge bending in the modes (default: when the table has ``EI_edge``).
+    damping : float, array_like or dict
+        Structural damping ratios as :class:`RotorModel`'s.
+    rated_speed : float, optional
+        Rated speed [rad/s].
+    **kw
+        The other fields of :class:`~aeroservo.model.wing.WingModel` (``rho``, ``indicial``,
+        ``flaps``, ``controllers``, ``n_strips``, ...).
+
+    Returns
+    -------
+    RotorAeroModel
+    """
+    from .strips import ModalBasis
+
+    rm = RotorModel(
+        table, n_modes=n_modes, n_elements=n_elements, pitch=pitch, edgewise=edgewise,
+        damping=damping, rated_speed=rated_speed,
+    )  # fmt: skip
+    bm = rm.modes
+    basis = ModalBasis.from_beam_modes(bm)
+    C = np.diag(2 * rm.damping_ratios * np.abs(bm.frequencies))
+    basis = dataclasses.replace(basis, damping=C)
+    return RotorAeroModel(
+        table,
+        basis,
+        hub_radius=table.hub_radius,
+        centrifugal=rm._reduced[0],
+        rated_speed=rm.rated_speed,
+        **kw,
+    )

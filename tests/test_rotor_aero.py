@@ -1,0 +1,87 @@
+"""The rotating blade in still air: the wing's strips at ``W = Ω x`` (aeroservo.model.rotor).
+
+Independent sources: (i) a one-mode blade with quasi-steady strips and no added mass is the
+oscillator ``q̈ + Ω C₁ q̇ + (ω₀² + Ω² K₂) q = 0`` with the aerodynamic damping
+``C₁ = ∫ π ρ c x φ_w² dr`` of the mass-normalised flap mode, integrated here by 40-point
+Gauss-Legendre quadrature of the element shape (the strips' lift ``2πρ W b`` per unit heave
+rate, Theodorsen's quasi-steady limit); (ii) a one-strip blade is the wing model at the strip's
+speed ``U = Ω x₁`` exactly, plus the centrifugal stiffness; (iii) the continuation engine
+(:func:`aeroservo.analysis.stability.stability`: refined crossings) against the Campbell
+diagram's interpolated onset on a grid (a second algorithm on the same model).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from aeroservo.analysis.campbell import campbell
+from aeroservo.model.aerodynamics import QUASI_STEADY
+from aeroservo.model.beam import BeamTable, beam_modes
+from aeroservo.model.rotor import RotorAeroModel, rotor_aero_model
+from aeroservo.model.wing import WingModel
+
+RHO = 1.225
+
+
+def blade(**kw):
+    base = dict(chord=1.0, mass=20.0, I_ea=2.0, EI_flap=2e5, GJ=1e6, x_ea=0.25, x_cg=0.25)
+    base.update(kw)
+    return BeamTable.uniform(10.0, hub_radius=2.0, **base)
+
+
+def test_quasi_steady_flap_damping():
+    t = blade()
+    m = rotor_aero_model(
+        t, n_modes=1, edgewise=False, rho=RHO, indicial=QUASI_STEADY, n_strips=8,
+        acceleration_terms=False,
+    )  # fmt: skip
+    assert isinstance(m, RotorAeroModel) and m.dof_names == ("1st flap",)
+    bm = beam_modes(t, 40, n_modes=1)
+    xg, wg = np.polynomial.legendre.leggauss(40)
+    r, w = 5.0 * (xg + 1), 5.0 * wg
+    C1 = np.sum(w * math.pi * RHO * 1.0 * (2.0 + r) * bm.at(r)["w"][:, 0] ** 2)
+    for Om in (0.5, 2.0, 6.0):
+        lam = np.roots([1.0, C1 * Om, bm.frequencies[0] ** 2 + Om**2 * m.centrifugal[0, 0]])
+        lam = lam[np.argmax(lam.imag)]
+        res = campbell(m, [Om, Om + 1e-3])
+        np.testing.assert_allclose(res.eigenvalues[0, 0], lam, rtol=1e-7)
+
+
+def test_one_strip_is_the_wing_at_the_strip_speed():
+    t = blade()
+    m = rotor_aero_model(t, n_modes=3, edgewise=False, n_strips=1)
+    x1 = 2.0 + m.strips.r[0]
+    wing = WingModel(t, m.modes, n_strips=1)
+    Om = 1.7
+    E, A, B = m.descriptor([Om])
+    Ew, Aw, Bw = wing.descriptor([Om * x1])
+    A[:, : m.nm, m.nq : m.nq + m.nm] += Om**2 * m.centrifugal
+    np.testing.assert_allclose(E, Ew, rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(A, Aw, rtol=1e-13, atol=1e-12 * np.abs(Aw).max())
+    np.testing.assert_allclose(B, Bw, rtol=1e-14, atol=1e-14)
+
+
+def test_flutter_onset_campbell_and_engine():
+    from aeroservo.analysis.stability import stability
+
+    t = blade(GJ=2e4, x_cg=0.40)  # cg 15 % chord aft of the elastic axis, soft torsion
+    m = rotor_aero_model(t, n_modes=4, edgewise=False, rho=RHO, n_strips=12)
+    res = campbell(m, np.linspace(1.0, 5.0, 161))
+    first = res.onsets[0]
+    assert first["kind"] == "flutter" and first["mode"] == "1st torsion"
+    st = stability(m, (1.0, 5.0), 40)
+    c = st.crossings[0]
+    assert c.kind == "flutter" and c.direction == 1 and c.unit == "rad/s"
+    np.testing.assert_allclose(first["Omega"], c.value, rtol=2e-3)
+    np.testing.assert_allclose(first["frequency"], c.frequency, rtol=2e-3)
+    np.testing.assert_allclose(first["tip_speed"], first["Omega"] * 12.0, rtol=1e-12)
+
+
+def test_rotor_aero_refusals():
+    m = rotor_aero_model(blade(), n_modes=2, edgewise=False, n_strips=2)
+    with pytest.raises(ValueError, match="must be > 0 rad/s with aerodynamics"):
+        m.descriptor([0.0])
+    with pytest.raises(NotImplementedError, match="not implemented for a rotor"):
+        m.frequency_matrix(1.0, 1j)
+    assert m.parameter == "Omega" and m.divergence_speed() is None
