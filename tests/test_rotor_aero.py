@@ -82,6 +82,58 @@ def test_rotor_aero_refusals():
     m = rotor_aero_model(blade(), n_modes=2, edgewise=False, n_strips=2)
     with pytest.raises(ValueError, match="must be > 0 rad/s with aerodynamics"):
         m.descriptor([0.0])
-    with pytest.raises(NotImplementedError, match="not implemented for a rotor"):
-        m.frequency_matrix(1.0, 1j)
+    with pytest.raises(ValueError, match="U must be > 0"):
+        m.frequency_matrix(-1.0, 1j)
     assert m.parameter == "Omega" and m.divergence_speed() is None
+
+
+def _flapped(gain=None, t_half=0.0):
+    from aeroservo.model.controllers import PressureDifference
+    from aeroservo.model.section import Flap
+    from aeroservo.model.shapes import cubic_flap
+    from aeroservo.model.strips import FlapSegment
+    from aeroservo.model.wing import SpanController
+
+    flap = Flap.from_mass_distribution(
+        cubic_flap(0.6, 1.0), 0.5, 2 * np.pi * 100, Flap.linear_density(0.5, 0.5, 0.6, 1.0, 1.0)
+    )
+    segs = (FlapSegment(7.0, 9.5, flap, t_half=t_half),)
+    ctr = () if gain is None else (SpanController(PressureDifference(gain, -0.8), 8.0),)
+    t = blade(GJ=2e4, x_cg=0.40)
+    return rotor_aero_model(t, n_modes=4, edgewise=False, n_strips=12, flaps=segs, controllers=ctr)
+
+
+@pytest.mark.parametrize("gain, t_half", [(None, 0.0), (-1.0, 0.0), (-1.0, 0.005)])
+def test_frequency_domain_route(gain, t_half):
+    # D(s; Ω) with each strip at Ω x and the indicial set's rational lift is singular at the
+    # state-space eigenvalues, and its neutral point is the state-space flutter onset
+    import warnings
+
+    from aeroservo.analysis.stability import eigenvalues, stability
+
+    m = _flapped(gain, t_half)
+    lam = eigenvalues(m, [3.0])[0]
+    lam = lam[np.argsort(np.abs(lam))]
+    for s in lam[:: max(1, lam.size // 6)]:
+        sv = np.linalg.svd(m.frequency_matrix(3.0, s, lift=m.indicial), compute_uv=False)
+        assert sv[-1] < 1e-9 * sv[0], s
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        c = [x for x in stability(m, (0.5, 8.0), 60).crossings if x.direction == 1][0]
+    Om, w = m.exact_flutter(c.value, c.frequency, lift=m.indicial)
+    np.testing.assert_allclose([Om, w], [c.value, c.frequency], rtol=1e-8)
+
+
+def test_dp_control_raises_the_flutter_rotor_speed():
+    import warnings
+
+    from aeroservo.analysis.stability import stability
+
+    def onset(m):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return [x for x in stability(m, (0.5, 8.0), 60).crossings if x.direction == 1][0].value
+
+    free = onset(_flapped())
+    fast, slow = onset(_flapped(-1.0, 0.0)), onset(_flapped(-1.0, 0.005))
+    assert fast > 1.5 * free and free < slow < fast  # measured 2.844, 4.506, 3.701 rad/s

@@ -395,19 +395,32 @@ class RotorAeroModel(WingModel):
         """Not computed for a rotor (None): the Campbell diagram's onsets give it."""
         return None
 
+    def _strip_loads(self, sm, U, s, lift):
+        if isinstance(sm, _AtRadius):
+            U = U * sm._radius
+        return super()._strip_loads(sm, U, s, lift)
+
+    def _sensor_vector(self, c, U, s, lift):
+        return super()._sensor_vector(c, U * float(self.radius(c.r)), s, lift)
+
     def frequency_matrix(self, U, s, lift=None):
-        """Not available for the rotor (the strips' speeds differ).
+        """The dynamic matrix ``D(s; Ω)``: the wing's (docs/wing.md (W.13)) with each strip
+        at its own speed ``Ω x`` and the centrifugal stiffness ``Ω² Φᵀ K2 Φ`` (docs/rotor.md
+        (R10)); flutter where ``det D(iω; Ω) = 0``.
 
         Parameters
         ----------
         U : float
+            Rotor speed Ω [rad/s], > 0.
         s : complex
+            Laplace variable [1/s].
         lift : None or IndicialSet
+            ``None``: exact Theodorsen ``C(k)`` at each strip's ``k = ω b/(Ω x)``.
         """
-        raise NotImplementedError(
-            f"{self.label!r}: the exact frequency-domain matrix is not implemented for a "
-            "rotor (each strip has its own speed)"
-        )
+        D = super().frequency_matrix(U, s, lift)
+        if self.centrifugal is not None:
+            D[: self.nm, : self.nm] += float(U) ** 2 * self.centrifugal
+        return D
 
 
 def rotor_aero_model(

@@ -22,7 +22,11 @@ _LINESTYLES = ["-", "--", "-.", ":"]
 
 def _kind(name):
     parts = name.split()
-    return parts[1] if len(parts) > 1 and parts[1] in KIND_COLOURS else "flap"
+    return parts[1] if len(parts) > 1 and parts[1] in KIND_COLOURS else "other"
+
+
+def _colour(name):
+    return KIND_COLOURS.get(_kind(name), OKABE_ITO["grey"])
 
 
 def _order(name):
@@ -53,7 +57,7 @@ def plot_beam_modes(modes, ax=None, n_modes=None):
         r = modes.r
         for k in range(n):
             name = modes.names[k]
-            col = KIND_COLOURS[_kind(name)]
+            col = _colour(name)
             ls = _LINESTYLES[(_order(name) - 1) % 4]
             lab = f"{name}, {modes.frequencies[k] / (2 * np.pi):.3g} Hz"
             edge = "v" in modes.shapes and _kind(name) == "edge"
@@ -101,7 +105,7 @@ def plot_campbell(result, ax=None, per_rev=None, hz=True, damping=True):
         x = Om * 30 / np.pi if hz else Om
         scale = 1 / (2 * np.pi) if hz else 1.0
         for k, name in enumerate(result.names):
-            col = KIND_COLOURS[_kind(name)]
+            col = _colour(name)
             ls = _LINESTYLES[(_order(name) - 1) % 4]
             axes[0].plot(
                 x, result.frequencies[:, k] * scale, color=col, ls=ls, marker=".", ms=4, label=name
