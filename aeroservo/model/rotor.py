@@ -21,10 +21,11 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import check_int, check_nonnegative, check_real, check_scalar
-from .beam import BeamTable, beam_modes
+from .beam import BeamTable, beam_modes, ordinal
 from .interface import ModelBase
+from .wing import WingModel
 
-__all__ = ["RotorModel"]
+__all__ = ["RotorModel", "BladeData", "RotorAeroModel", "rotor_aero_model"]
 
 
 def _as_rotor_speeds(Omega):
@@ -51,8 +52,9 @@ class RotorModel(ModelBase):
         Blade pitch [rad].
     edgewise : bool or None
         Edge bending included; ``None``: when the table has ``EI_edge``.
-    damping : float or array_like
-        Modal structural damping ratio [-] of each kept mode (>= 0).
+    damping : float, array_like or dict
+        Modal structural damping ratio [-] of every kept mode, of each, or per kind
+        (``{'flap': ..., 'edge': ..., 'torsion': ...}``; a kind not given: 0).
     rated_speed : float or None
         Rated rotor speed [rad/s], for the ratios of a Campbell diagram.
     name : str
@@ -63,7 +65,7 @@ class RotorModel(ModelBase):
     n_elements: int = 40
     pitch: float = 0.0
     edgewise: bool | None = None
-    damping: float | np.ndarray = 0.0
+    damping: float | np.ndarray | dict = 0.0
     rated_speed: float | None = None
     name: str = ""
 
@@ -80,11 +82,22 @@ class RotorModel(ModelBase):
             object.__setattr__(self, "edgewise", self.table.EI_edge is not None)
         if not isinstance(self.edgewise, (bool, np.bool_)):
             raise TypeError(f"edgewise must be True, False or None, got {self.edgewise!r}")
-        z = np.broadcast_to(
-            np.asarray(check_real("damping", self.damping), dtype=float), (self.n_modes,)
-        )
-        check_nonnegative("damping", z)
-        object.__setattr__(self, "damping", z.copy())
+        if isinstance(self.damping, dict):
+            bad = set(self.damping) - {"flap", "edge", "torsion"}
+            if bad:
+                raise ValueError(
+                    f"damping keys must be 'flap', 'edge', 'torsion', got {sorted(bad)}"
+                )
+            for k, v in self.damping.items():
+                check_nonnegative(f"damping[{k!r}]", check_scalar(f"damping[{k!r}]", v))
+        else:
+            z = np.asarray(check_real("damping", self.damping), dtype=float)
+            if z.ndim > 1 or (z.ndim == 1 and z.size != self.n_modes):
+                raise ValueError(
+                    f"damping must be one ratio or {self.n_modes} (one per mode), got {self.damping!r}"
+                )
+            check_nonnegative("damping", z)
+            object.__setattr__(self, "damping", np.broadcast_to(z, (self.n_modes,)).copy())
         if self.rated_speed is not None:
             v = float(check_scalar("rated_speed", self.rated_speed))
             if not (math.isfinite(v) and v > 0):
@@ -131,9 +144,17 @@ class RotorModel(ModelBase):
         w0 = self.modes.frequencies
         K2, G, _ = self._reduced
         M = np.broadcast_to(np.eye(n), (Om.size, n, n)).copy()
-        C = np.diag(2 * self.damping * np.abs(w0))[None] + Om[:, None, None] * G[None]
+        C = np.diag(2 * self.damping_ratios * np.abs(w0))[None] + Om[:, None, None] * G[None]
         K = np.diag(w0**2)[None] + Om[:, None, None] ** 2 * K2[None]
         return M, C, K
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """The structural damping ratio of each kept mode [-] (a dict maps by kind)."""
+        if isinstance(self.damping, dict):
+            kinds = [n.split()[1] for n in self.modes.names]
+            return np.array([float(self.damping.get(k, 0.0)) for k in kinds])
+        return self.damping
 
     # ------------------------------------------------------------------ contract
     @property
@@ -221,3 +242,231 @@ class RotorModel(ModelBase):
     def tip_radius(self) -> float:
         """Distance of the tip from the rotation axis [m]."""
         return float(self.table.radius[-1])
+
+
+@dataclass(frozen=True)
+class BladeData:
+    """A blade read from public data: its table, operating data and the assumptions made.
+
+    Parameters
+    ----------
+    table : BeamTable
+    rated_speed : float or None
+        Rated rotor speed [rad/s].
+    damping : dict
+        Structural damping ratio [-] per kind of mode (``'flap'``, ``'edge'``, ``'torsion'``).
+    notes : tuple of str
+        Every assumption the reader made and every coupling it dropped (docs/rotor.md §6).
+    source : str
+        Where the data came from.
+    name : str
+    """
+
+    table: BeamTable
+    rated_speed: float | None = None
+    damping: dict = dataclasses.field(default_factory=dict)
+    notes: tuple = ()
+    source: str = ""
+    name: str = ""
+
+    def model(self, **kw) -> RotorModel:
+        """A :class:`RotorModel` of this blade.
+
+        Parameters
+        ----------
+        **kw
+            Other fields of :class:`RotorModel` (``n_modes``, ``pitch``, ...).
+        """
+        kw.setdefault("rated_speed", self.rated_speed)
+        kw.setdefault("damping", dict(self.damping))
+        kw.setdefault("name", self.name)
+        return RotorModel(self.table, **kw)
+
+
+class _AtRadius:
+    """A strip's section model whose signal rows are taken at the local speed ``Ω x``: the
+    wing's rows at "speed" Ω become the rotor strip's at ``W = Ω x`` (docs/rotor.md (R9))."""
+
+    def __init__(self, model, radius):
+        self._model, self._radius = model, float(radius)
+
+    def rows(self, U):
+        return self._model.rows(np.asarray(U, dtype=float) * self._radius)
+
+    def __getattr__(self, name):
+        return getattr(self._model, name)
+
+
+@dataclass(frozen=True)
+class RotorAeroModel(WingModel):
+    """A rotating blade in still air: the wing's strips at ``W = Ω x`` on the beam's modes,
+    with the centrifugal stiffness, ``E(Ω) ẋ = A(Ω) x + B(Ω) u`` (docs/rotor.md §4).
+
+    Built by :func:`rotor_aero_model`; the fields are :class:`~aeroservo.model.wing.WingModel`'s
+    and ``hub_radius`` [m], ``centrifugal`` (``Φᵀ K2 Φ``, per Ω², of the modes) and
+    ``rated_speed`` [rad/s].
+    """
+
+    hub_radius: float = 0.0
+    centrifugal: np.ndarray | None = None
+    rated_speed: float | None = None
+
+    parameter = "Omega"
+    parameter_unit = "rad/s"
+
+    @property
+    def label(self) -> str:
+        """The model's name (default ``'blade in still air'``)."""
+        return self.name or "blade in still air"
+
+    @property
+    def tip_radius(self) -> float:
+        """Distance of the tip from the rotation axis [m]."""
+        return self.hub_radius + self.table.length
+
+    @property
+    def dof_names(self) -> tuple:
+        """The modes named as the beam's (``'1st flap'``, ``'1st torsion'``, ...), then the
+        flap coordinates."""
+        kinds = {"bending": "flap", "torsion": "torsion", "edge": "edge"}
+        out = []
+        for name in self.modes.names:
+            kind, _, n = name.partition(" ")
+            out.append(
+                f"{ordinal(int(n))} {kinds[kind]}" if kind in kinds and n.isdigit() else name
+            )
+        return tuple(out) + tuple(super().dof_names[self.nm :])
+
+    def radius(self, r):
+        """Distance from the rotation axis [m] of span stations ``r`` [m] (root at 0).
+
+        Parameters
+        ----------
+        r : array_like
+        """
+        return self.hub_radius + np.asarray(r, dtype=float)
+
+    @cached_property
+    def _strip_models(self):
+        base = super()._strip_models
+        return tuple(_AtRadius(m, self.radius(x)) for m, x in zip(base, self.strips.r))
+
+    @cached_property
+    def _wake_half_chords(self):
+        # a wake's rate W/b = Ω x/b: the half chord seen at "speed" Ω is b/x
+        b = [sm.section.b / sm._radius for sm in self._strip_models]
+        extra = [
+            self.section_at(self.controllers[i].r).b / self.radius(self.controllers[i].r)
+            for i in self._wake_sensors
+        ]
+        return b + extra
+
+    def _sensor_row(self, i, U):
+        return super()._sensor_row(
+            i, np.asarray(U, dtype=float) * self.radius(self.controllers[i].r)
+        )
+
+    @cached_property
+    def _U_ref(self):
+        return super()._U_ref / self.tip_radius
+
+    def descriptor(self, U):
+        """``E ẋ = A x + B u`` at rotor speeds Ω = ``U`` [rad/s] (docs/rotor.md (R9)).
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Rotor speeds Ω [rad/s], > 0.
+
+        Returns
+        -------
+        E, A, B : ndarray
+        """
+        Om = _as_rotor_speeds(U)
+        if np.any(Om <= 0):
+            raise ValueError(f"rotor speeds Omega must be > 0 rad/s with aerodynamics, got {U!r}")
+        E, A, B = super().descriptor(Om)
+        if self.centrifugal is not None:
+            nm, nq = self.nm, self.nq
+            A[:, :nm, nq : nq + nm] -= Om[:, None, None] ** 2 * self.centrifugal[None]
+        return E, A, B
+
+    def divergence_speed(self):
+        """Not computed for a rotor (None): the Campbell diagram's onsets give it."""
+        return None
+
+    def _strip_loads(self, sm, U, s, lift):
+        if isinstance(sm, _AtRadius):
+            U = U * sm._radius
+        return super()._strip_loads(sm, U, s, lift)
+
+    def _sensor_vector(self, c, U, s, lift):
+        return super()._sensor_vector(c, U * float(self.radius(c.r)), s, lift)
+
+    def frequency_matrix(self, U, s, lift=None):
+        """The dynamic matrix ``D(s; Ω)``: the wing's (docs/wing.md (W.13)) with each strip
+        at its own speed ``Ω x`` and the centrifugal stiffness ``Ω² Φᵀ K2 Φ`` (docs/rotor.md
+        (R10)); flutter where ``det D(iω; Ω) = 0``.
+
+        Parameters
+        ----------
+        U : float
+            Rotor speed Ω [rad/s], > 0.
+        s : complex
+            Laplace variable [1/s].
+        lift : None or IndicialSet
+            ``None``: exact Theodorsen ``C(k)`` at each strip's ``k = ω b/(Ω x)``.
+        """
+        D = super().frequency_matrix(U, s, lift)
+        if self.centrifugal is not None:
+            D[: self.nm, : self.nm] += float(U) ** 2 * self.centrifugal
+        return D
+
+
+def rotor_aero_model(
+    table, n_modes=6, n_elements=40, pitch=0.0, edgewise=None, damping=0.0, rated_speed=None, **kw
+):
+    """A rotating blade in still air with the wing's strip aerodynamics (docs/rotor.md §4).
+
+    The beam's non-rotating modes (flap ``w`` and twist ``θ`` carry the strips' loads, the
+    edgewise motion none: no drag in still air), their centrifugal stiffness ``Φᵀ K2 Φ`` and
+    structural damping, and strips at the local speed ``W = Ω x``, no induction.
+
+    Parameters
+    ----------
+    table : BeamTable
+    n_modes, n_elements : int
+    pitch : float
+        Blade pitch [rad].
+    edgewise : bool or None
+        Edge bending in the modes (default: when the table has ``EI_edge``).
+    damping : float, array_like or dict
+        Structural damping ratios as :class:`RotorModel`'s.
+    rated_speed : float, optional
+        Rated speed [rad/s].
+    **kw
+        The other fields of :class:`~aeroservo.model.wing.WingModel` (``rho``, ``indicial``,
+        ``flaps``, ``controllers``, ``n_strips``, ...).
+
+    Returns
+    -------
+    RotorAeroModel
+    """
+    from .strips import ModalBasis
+
+    rm = RotorModel(
+        table, n_modes=n_modes, n_elements=n_elements, pitch=pitch, edgewise=edgewise,
+        damping=damping, rated_speed=rated_speed,
+    )  # fmt: skip
+    bm = rm.modes
+    basis = ModalBasis.from_beam_modes(bm)
+    C = np.diag(2 * rm.damping_ratios * np.abs(bm.frequencies))
+    basis = dataclasses.replace(basis, damping=C)
+    return RotorAeroModel(
+        table,
+        basis,
+        hub_radius=table.hub_radius,
+        centrifugal=rm._reduced[0],
+        rated_speed=rm.rated_speed,
+        **kw,
+    )
