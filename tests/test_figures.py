@@ -56,6 +56,143 @@ def _legend_texts(fig):
     return out
 
 
+def _legends(fig):
+    return list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend()]
+
+
+def _data_points(ax, per_segment=12):
+    """Display coordinates of the data drawn in ``ax`` (lines densified between their points,
+    markers, scatter offsets, filled areas' vertices); guides spanning the axes excluded."""
+    pts = []
+    for line in ax.get_lines():
+        if not line.get_visible() or line.get_transform() != ax.transData:
+            continue  # axhline/axvline and axes-fraction marks are guides, not data
+        x, y = (np.asarray(v, float) for v in line.get_data())
+        if x.size == 0:
+            continue
+        if line.get_linestyle() not in ("None", "none", "") and x.size > 1:
+            t = np.linspace(0, 1, per_segment, endpoint=False)
+            x = np.r_[(x[:-1, None] + np.diff(x)[:, None] * t).ravel(), x[-1]]
+            y = np.r_[(y[:-1, None] + np.diff(y)[:, None] * t).ravel(), y[-1]]
+        xy = np.c_[x, y]
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if ax.get_xscale() == "log":
+            xy = xy[xy[:, 0] > 0]
+        if ax.get_yscale() == "log":
+            xy = xy[xy[:, 1] > 0]
+        if len(xy):
+            pts.append(ax.transData.transform(xy))
+    for coll in ax.collections:
+        if not coll.get_visible():
+            continue
+        off = np.asarray(coll.get_offsets(), float)
+        if (
+            len(off)
+            and coll.get_offset_transform() == ax.transData
+            and not isinstance(coll, PolyCollection)
+        ):
+            pts.append(ax.transData.transform(off))
+        if isinstance(coll, PolyCollection) and coll.get_transform() == ax.transData:
+            for path in coll.get_paths():
+                pts.append(ax.transData.transform(path.vertices))
+    if not pts:
+        return np.empty((0, 2))
+    pts = np.concatenate(pts)
+    box = ax.bbox
+    inside = (
+        (pts[:, 0] >= box.x0)
+        & (pts[:, 0] <= box.x1)
+        & (pts[:, 1] >= box.y0)
+        & (pts[:, 1] <= box.y1)
+    )
+    return pts[inside]
+
+
+def legend_overlaps(fig):
+    """(legend, axes, number of data points under it) of every legend box over plotted data."""
+    fig.canvas.draw()
+    bad = []
+    for leg in _legends(fig):
+        box = leg.get_window_extent().shrunk(0.98, 0.98)
+        for ax in fig.axes:
+            if not ax.get_visible() or not ax.axison:
+                continue
+            pts = _data_points(ax)
+            n = int(
+                np.sum(
+                    (pts[:, 0] > box.x0)
+                    & (pts[:, 0] < box.x1)
+                    & (pts[:, 1] > box.y0)
+                    & (pts[:, 1] < box.y1)
+                )
+            )
+            if n:
+                bad.append(([t.get_text() for t in leg.get_texts()][:2], ax.get_title(), n))
+    return bad
+
+
+def frequency_axes_set_by_outliers(fig, factor=2.0, q=0.97):
+    """Frequency axes whose upper limit exceeds ``factor`` times the ``q`` quantile of the
+    plotted values (one spike setting the scale)."""
+    bad = []
+    for ax in fig.axes:
+        if (
+            not ax.get_visible()
+            or "frequency" not in ax.get_ylabel()
+            or "[Hz]" not in (ax.get_ylabel())
+        ):
+            continue
+        ys = [
+            np.asarray(ln.get_ydata(), float)
+            for ln in ax.get_lines()
+            if ln.get_transform() == ax.transData and len(ln.get_ydata()) > 2
+        ]
+        y = np.concatenate(ys) if ys else np.empty(0)
+        y = y[np.isfinite(y) & (y > 0)]
+        if y.size and ax.get_ylim()[1] > factor * np.quantile(y, q):
+            bad.append((ax.get_title(), ax.get_ylim()[1], np.quantile(y, q)))
+    return bad
+
+
+def _handle_colours(h):
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if isinstance(h, Line2D):
+        if h.get_linestyle() in ("None", "none", "") and h.get_marker() in (None, "None", ""):
+            return []
+        return [h.get_color()]
+    if isinstance(h, Patch):
+        return [h.get_facecolor()]
+    try:
+        return [h.get_facecolor()[0]]
+    except Exception:
+        return []
+
+
+def colours_with_two_meanings(fig, min_saturation=0.2):
+    """Hues (saturated colours, not the greys of guides and marks) that two different legend
+    entries of one figure use."""
+    from matplotlib.colors import rgb_to_hsv, to_rgb
+
+    seen = {}
+    for leg in _legends(fig):
+        for h, t in zip(leg.legend_handles, leg.get_texts()):
+            for c in _handle_colours(h):
+                rgb = to_rgb(c)
+                if rgb_to_hsv(rgb)[1] < min_saturation or max(rgb) < 0.25:
+                    continue
+                seen.setdefault(to_hex(rgb), set()).add(t.get_text())
+    return {c: labels for c, labels in seen.items() if len(labels) > 1}
+
+
+def check_figure(fig):
+    """The three checks every figure of the package passes."""
+    assert not legend_overlaps(fig), legend_overlaps(fig)
+    assert not frequency_axes_set_by_outliers(fig), frequency_axes_set_by_outliers(fig)
+    assert not colours_with_two_meanings(fig), colours_with_two_meanings(fig)
+
+
 def _no_code_like(fig):
     bad = [t for t in _texts(fig) if CODE_LIKE.search(t)]
     assert not bad, bad
@@ -317,7 +454,7 @@ def test_stability_grid_legend_fits_the_figure(results, count):
     fig = Figure(layout="constrained")
     plot_stability_grid(results[:count], fig=fig)
     fig.canvas.draw()
-    box = fig.legends[0].get_window_extent()
+    box = _legends(fig)[0].get_window_extent()
     W, H = fig.bbox.width, fig.bbox.height
     assert box.x0 >= -1 and box.x1 <= W + 1 and box.y0 >= -1 and box.y1 <= H + 1, (box, W, H)
 

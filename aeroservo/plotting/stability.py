@@ -19,9 +19,16 @@ from .style import (
     rc_context,
 )
 
-__all__ = ["plot_stability", "plot_stability_grid", "MODE_COLOURS", "DAMPING_LIMITS"]
+__all__ = [
+    "plot_stability",
+    "plot_stability_grid",
+    "branch_identity",
+    "frequency_limits",
+    "MODE_COLOURS",
+    "DAMPING_LIMITS",
+]
 
-#: Colour of each mode (kept for old callers; modes are a grey-blue scale plus line style).
+#: Colour of each mode (kept for old callers; a mode also has a marker and a line style).
 MODE_COLOURS = {k: v["color"] for k, v in MODE_STYLES.items()}
 
 #: Damping-ratio axis of the V-g diagrams; curves beyond it are marked on its edge.
@@ -38,16 +45,79 @@ def _axes(axes, n):
     return np.atleast_1d(axes)
 
 
-def _branch_mode(modes_j):
-    """The mode a branch is labelled by: its most frequent dominant DOF over the sweep."""
-    vals, counts = np.unique(np.asarray(modes_j, dtype=str), return_counts=True)
-    return str(vals[np.argmax(counts)])
+def branch_identity(result, j):
+    """The name of branch ``j``: its identity where it starts (the uncoupled mode it continues).
+
+    A crossing on the branch that carries the engine's participation names it (its ``mode``
+    is the start identity); otherwise the label of the branch's first computed point.
+
+    Parameters
+    ----------
+    result : StabilityResult
+    j : int
+        Branch index (column of ``result.eigenvalues``).
+    """
+    for c in result.crossings:
+        if c.branch == j and getattr(c, "participation", None) is not None:
+            return str(c.mode)
+    # until the engine lands: the label of the branch's first computed point
+    return str(np.asarray(result.modes)[0, j])
 
 
-def _draw(result, ax_f, ax_d, hide_wake, annotate):
+def _markevery(n, j):
+    """Every computed point when few, else every ``m``-th (offset per branch, so markers of
+    crossing branches do not sit on top of each other); each marker is a computed point."""
+    m = _marker_step(n)
+    return (j % m, m) if m > 1 else None
+
+
+def _marker_step(n):
+    return max(1, int(np.ceil(n / 24)))
+
+
+def frequency_limits(values, scale="log"):
+    """Frequency axis limits [Hz] set by the bulk of the branches, not by a few outliers.
+
+    The top is 1.25 times the largest 97th percentile of a branch (a spike of one branch over
+    a few speeds, like the ``det E = 0`` singularity, is clipped and marked instead); on a
+    log axis the bottom is a decade-friendly value below the smallest 3rd percentile.
+
+    Parameters
+    ----------
+    values : sequence of array_like
+        Positive frequencies of each drawn branch.
+    scale : {'log', 'linear'}
+    """
+    tops, lows = [], []
+    for f in values:
+        f = np.asarray(f, float)
+        f = f[np.isfinite(f) & (f > 0)]
+        if f.size:
+            tops.append(np.quantile(f, 0.97))
+            lows.append(np.quantile(f, 0.03))
+    if not tops:
+        return (0.1, 10.0) if scale == "log" else (0.0, 1.0)
+    top = 1.25 * max(tops)
+    if scale != "log":
+        return 0.0, top
+    low = max(min(lows) / 2, top / 1e3)
+    return _nice_low(low), top
+
+
+def _nice_low(x):
+    """The largest 1-2-5 value not above ``x``."""
+    e = 10.0 ** np.floor(np.log10(x))
+    for m in (5, 2, 1):
+        if m * e <= x:
+            return m * e
+    return e
+
+
+def _draw(result, ax_f, ax_d, hide_wake, scale, annotate=True):
     """Draw one result; returns (set of modes drawn, set of marks drawn)."""
-    U, lam, modes = result.U, result.eigenvalues, result.modes
-    drawn, marks = set(), set()
+    U, lam = result.U, result.eigenvalues
+    modes = np.asarray(result.modes)
+    drawn, marks, freqs, lines = set(), set(), [], []
     lo, hi = DAMPING_LIMITS
     for j in range(lam.shape[1]):
         branch = lam[:, j]
@@ -55,15 +125,25 @@ def _draw(result, ax_f, ax_d, hide_wake, annotate):
             continue  # conjugates drawn once
         if hide_wake and np.all(modes[:, j] == "wake") and np.all(np.abs(branch.imag) < 1e-6):
             continue
-        mode = _branch_mode(modes[:, j])
+        mode = branch_identity(result, j)
         st = mode_style(mode)
         drawn.add(mode)
+        kw = dict(lw=1.3, ms=3.2, markevery=_markevery(len(U), j), **st)
         with np.errstate(invalid="ignore", divide="ignore"):
-            ax_f.plot(U, np.abs(branch.imag) / (2 * np.pi), lw=1.4, **st)
+            f = np.abs(branch.imag) / (2 * np.pi)
+            if scale == "log":
+                f = np.where(f > 1e-9 * (np.abs(branch) + 1), f, np.nan)
             zeta = -branch.real / np.abs(branch)
-            ax_d.plot(U, zeta, lw=1.4, **st)
+            lines.append((f, st["color"]))
+            freqs.append(f)
+            ax_f.plot(U, f, **kw)
+            ax_d.plot(U, zeta, **kw)
         if mark_clipped(ax_d, U, zeta, lo, hi, st["color"]):
             marks.add("clipped")
+    f_lo, f_hi = frequency_limits(freqs, scale)
+    for f, colour in lines:
+        if mark_clipped(ax_f, U, f, -np.inf, f_hi, colour):
+            marks.add("clipped f")
     for iv in result.stable_intervals:
         for ax in (ax_f, ax_d):
             ax.axvspan(iv.lo, iv.hi, **_STABLE)
@@ -73,37 +153,85 @@ def _draw(result, ax_f, ax_d, hide_wake, annotate):
         filled = c.direction > 0
         kw = dict(color="k", mfc="k" if filled else "w", ms=7, zorder=6, clip_on=False)
         ax_d.plot([c.U], [0.0], m, **kw)
-        ax_f.plot([c.U], [c.frequency_hz], m, **kw)
+        if c.frequency_hz > 0 or scale != "log":
+            ax_f.plot([c.U], [min(c.frequency_hz, f_hi)], m, **kw)
+        else:  # zero frequency: on the bottom edge of the log axis
+            ax_f.plot([c.U], [0.0], m, transform=ax_f.get_xaxis_transform(), **kw)
         for ax in (ax_f, ax_d):
             ax.axvline(c.U, color="0.4", lw=0.6, ls=(0, (3, 3)), zorder=1)
         marks.add((c.kind, filled))
-        if annotate:
-            ax_d.annotate(
-                f"{c.U:.1f}",
-                (c.U, 0.0),
-                xytext=(0, 7),
-                textcoords="offset points",
-                fontsize="small",
-                rotation=90,
-                ha="center",
-                va="bottom",
-            )
+    if annotate:
+        _list_crossings(result, ax_d)
     ax_d.axhline(0.0, color="k", lw=0.6)
     ax_d.set_ylim(lo, hi)
-    ax_f.set_ylim(bottom=0)
+    ax_f.set_yscale(scale)
+    ax_f.set_ylim(f_lo, f_hi)
     return drawn, marks
 
 
-def _handles(drawn, marks):
+def _list_crossings(result, ax):
+    """The crossing speeds as a list beside the damping panel: the crossing's marker and its
+    speed [m/s] in the colour of the branch that crosses."""
+    cs = sorted(result.crossings, key=lambda c: c.U)
+    if not cs:
+        return
+    ax.annotate(
+        "$U_0$ [m/s]",
+        (1.03, 1.0),
+        xycoords="axes fraction",
+        fontsize="small",
+        va="top",
+        ha="left",
+        annotation_clip=False,
+    )
+    for i, c in enumerate(cs):
+        y = 0.87 - 0.115 * i
+        colour = _text_colour(mode_style(branch_identity(result, c.branch))["color"])
+        filled = c.direction > 0
+        ax.plot(
+            [1.07],
+            [y],
+            CROSSING_MARKERS.get(c.kind, "o"),
+            transform=ax.transAxes,
+            color="k",
+            mfc="k" if filled else "w",
+            ms=5,
+            clip_on=False,
+        )
+        ax.annotate(
+            f"{c.U:.1f}",
+            (1.12, y),
+            xycoords="axes fraction",
+            fontsize="small",
+            va="center",
+            ha="left",
+            color=colour,
+            fontweight="bold",
+            annotation_clip=False,
+        )
+
+
+def _text_colour(colour):
+    """``colour`` darkened enough to read as text on white (the pale wake grey)."""
+    from matplotlib.colors import to_rgb
+
+    rgb = np.array(to_rgb(colour))
+    lum = rgb @ [0.2126, 0.7152, 0.0722]
+    return tuple(rgb * min(1.0, 0.5 / lum)) if lum > 0.5 else tuple(rgb)
+
+
+def _handles(drawn, marks, n_points=None):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     h = []
-    for mode in MODE_STYLES:
-        if mode in drawn:
-            h.append(Line2D([], [], lw=1.4, label=mode_label(mode), **mode_style(mode)))
-    for mode in sorted(drawn - set(MODE_STYLES)):
-        h.append(Line2D([], [], lw=1.4, label=mode_label(mode), **mode_style(mode)))
+    order = [m for m in MODE_STYLES if m in drawn] + sorted(drawn - set(MODE_STYLES))
+    for mode in order:
+        h.append(Line2D([], [], lw=1.3, ms=4, label=mode_label(mode), **mode_style(mode)))
+    if n_points:
+        m = _marker_step(n_points)
+        text = "markers: computed speeds" + (f" (every {m}th of {n_points})" if m > 1 else "")
+        h.append(Line2D([], [], ls="none", label=text))
     if "stable" in marks:
         h.append(Patch(label="stable speeds (every mode damped)", **_STABLE))
     for kind in ("flutter", "divergence", "singular"):
@@ -122,31 +250,35 @@ def _handles(drawn, marks):
                     )
                 )
     if any(isinstance(m, tuple) for m in marks):
-        h.append(Line2D([], [], ls="none", label="numbers: crossing speeds [m/s]"))
-    if "clipped" in marks:
-        lo, hi = DAMPING_LIMITS
         h.append(
             Line2D(
                 [],
                 [],
-                marker="^",
-                color="0.3",
                 ls="none",
-                ms=5,
-                label=rf"$\zeta$ leaves the axis ({lo:g} to {hi:g})",
+                label="beside each panel: crossing speeds [m/s],\n"
+                "in the colour of the mode that crosses",
             )
         )
+    tri = dict(marker="^", color="0.3", ls="none", ms=5)
+    if "clipped" in marks:
+        lo, hi = DAMPING_LIMITS
+        h.append(Line2D([], [], label=rf"$\zeta$ leaves the axis ({lo:g} to {hi:g})", **tri))
+    if "clipped f" in marks:
+        h.append(Line2D([], [], label="frequency above the axis (clipped)", **tri))
     return h
 
 
-def plot_stability(result, axes=None, hide_wake=True, legend=True, annotate=True, title=None):
+def plot_stability(
+    result, axes=None, hide_wake=True, legend=True, annotate=True, title=None, freq_scale="log"
+):
     """Frequency [Hz] and damping ratio of every mode against ``U0``, boundaries marked.
 
-    Modes (the branch's most frequent dominant degree of freedom) are told apart by line
-    style and a grey-blue scale; stable speeds are shaded; crossings are marked (flutter
-    ``o``, divergence ``□``, ``det E = 0`` ``X``; filled where a mode becomes unstable,
-    open where it recovers) and labelled with their speed; damping beyond the axis is
-    marked with triangles on its edge.
+    Each branch is drawn in the hue, marker and line style of its identity where it starts
+    (:func:`branch_identity`); markers sit on computed speeds; stable speeds are shaded;
+    crossings are marked (flutter ``o``, divergence ``□``, ``det E = 0`` ``X``; filled where a
+    mode becomes unstable, open where it recovers) and their speeds listed beside the damping
+    panel; values beyond an axis (damping, or a frequency spike above the bulk of the
+    branches, :func:`frequency_limits`) are marked with triangles on its edge.
 
     Parameters
     ----------
@@ -155,16 +287,20 @@ def plot_stability(result, axes=None, hide_wake=True, legend=True, annotate=True
     hide_wake : bool
         Leave out branches that are real and wake-dominated at every speed.
     legend : bool
-        Draw the legend on the frequency axes.
+        Draw the legend (right of the axes, off the data).
     annotate : bool
-        Write the crossing speeds next to their markers.
+        List the crossing speeds beside the damping panel.
     title : str, optional
         Default ``result.label``.
+    freq_scale : {'log', 'linear'}
+        Frequency axis; on a log axis real eigenvalues (zero frequency) are not drawn.
 
     Returns
     -------
     axes : ndarray of two matplotlib axes
     """
+    if freq_scale not in ("log", "linear"):
+        raise ValueError(f"freq_scale={freq_scale!r}: expected 'log' or 'linear'")
     with rc_context():
         own = axes is None
         if own:
@@ -172,24 +308,29 @@ def plot_stability(result, axes=None, hide_wake=True, legend=True, annotate=True
 
             fig, axes = plt.subplots(2, 1, sharex=True, figsize=(10, 5.8), layout="constrained")
         ax_f, ax_d = _axes(axes, 2)
-        drawn, marks = _draw(result, ax_f, ax_d, hide_wake, annotate)
+        drawn, marks = _draw(result, ax_f, ax_d, hide_wake, freq_scale, annotate)
         ax_f.set_ylabel(LABELS["freq_hz"])
         ax_d.set_ylabel(LABELS["damping"])
         ax_d.set_xlabel(LABELS["U0"])
         ax_f.set_title(title if title is not None else result.label)
-        handles = _handles(drawn, marks)
+        handles = _handles(drawn, marks, len(result.U))
         if legend and own:
             ax_f.figure.legend(handles=handles, loc="outside right upper", fontsize="small")
         elif legend:
-            ax_f.legend(handles=handles, loc="upper left", fontsize="small", ncol=2, framealpha=0.9)
+            ax_f.legend(
+                handles=handles, loc="upper left", bbox_to_anchor=(1.16, 1.0), fontsize="small"
+            )
         ax_f.figure._aeroservo_legend_handles = handles
     return np.array([ax_f, ax_d])
 
 
-def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None, title=None):
+def plot_stability_grid(
+    results, labels=None, ncols=4, hide_wake=True, fig=None, title=None, freq_scale="log"
+):
     """V-g diagrams of several results in a grid, one shared legend.
 
-    Each configuration takes a frequency panel above a damping panel; rows share axes.
+    Each configuration takes a frequency panel above a damping panel; rows share axes.  The
+    legend goes in the first empty panel of the grid, else below it.
 
     Parameters
     ----------
@@ -203,22 +344,27 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
     title : str, optional
     hide_wake : bool
         Leave out real wake branches.
-
+    freq_scale : {'log', 'linear'}
+        Frequency axes (see :func:`plot_stability`).
 
     Returns
     -------
     axes : ndarray, shape (2 * rows, ncols)
         Frequency axes on even rows, damping axes on odd rows.
     """
+    if freq_scale not in ("log", "linear"):
+        raise ValueError(f"freq_scale={freq_scale!r}: expected 'log' or 'linear'")
     results = list(results)
     labels = list(labels) if labels is not None else [r.label for r in results]
     n = len(results)
     ncols = max(1, min(ncols, n))
     nrows = int(np.ceil(n / ncols))
     with rc_context():
-        # one configuration: the legend to the right (below, it would be wider than the panel)
         side = ncols == 1
-        size = (3.6 * ncols + (3.6 if side else 0.6), 4.2 * nrows + (0.4 if side else 1.4))
+        size = (4.3 * ncols + (3.6 if side else 0.3), 4.2 * nrows + (0.4 if side else 1.4))
+        spare = nrows * ncols > n
+        if spare:
+            size = (size[0], 4.2 * nrows + 0.4)
         if fig is None:  # pyplot only for a new figure (a given one may be pyplot-free)
             import matplotlib.pyplot as plt
 
@@ -232,15 +378,19 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
             squeeze=False,
             gridspec_kw=dict(height_ratios=[1, 1] * nrows),
         )
-        drawn, marks = set(), set()
+        drawn, marks, holder = set(), set(), None
         for i in range(nrows * ncols):
             r, c = divmod(i, ncols)
             ax_f, ax_d = axes[2 * r, c], axes[2 * r + 1, c]
             if i >= n:
                 ax_f.set_visible(False)
                 ax_d.set_visible(False)
+                if holder is None:
+                    gs = ax_f.get_subplotspec().get_gridspec()
+                    holder = fig.add_subplot(gs[2 * r : 2 * r + 2, c])
+                    holder.set_axis_off()
                 continue
-            d, m = _draw(results[i], ax_f, ax_d, hide_wake, annotate=True)
+            d, m = _draw(results[i], ax_f, ax_d, hide_wake, freq_scale, True)
             drawn |= d
             marks |= m
             ax_f.set_title(labels[i])
@@ -256,8 +406,10 @@ def plot_stability_grid(results, labels=None, ncols=4, hide_wake=True, fig=None,
                 lim = (min(y[0] for y in ys), max(y[1] for y in ys))
                 for ax in axes[row]:
                     ax.set_ylim(lim)
-        handles = _handles(drawn, marks)
-        if side:
+        handles = _handles(drawn, marks, len(results[0].U) if results else None)
+        if holder is not None:
+            holder.legend(handles=handles, loc="center", frameon=False, fontsize="small")
+        elif side:
             fig.legend(handles=handles, loc="outside right upper", frameon=False)
         else:  # as many columns as fit the width (a label is about 2.5 in wide)
             ncol = max(1, min(4, len(handles), int(size[0] // 2.5)))

@@ -3,8 +3,8 @@
 * **Configurations** (the paper's rigid airfoil, undeflected flap and five controllers,
   and the model variants of paper Fig. 5) have one colour each, from the colour-blind-safe
   Okabe-Ito palette, used in every figure: :data:`CONFIG_COLOURS`, :func:`config_style`.
-* **Modes** (heave, pitch, flap, ...) are told apart by line style and a grey-blue scale
-  that no configuration uses: :data:`MODE_STYLES`.
+* **Modes** (heave, pitch, flap, ...) have one hue (Tol's muted palette, which no
+  configuration uses), one marker and one line style each: :data:`MODE_STYLES`.
 * **Boundaries** are told apart by kind: flutter solid, divergence dashed, the ``det E = 0``
   singularity dotted: :data:`BOUNDARY_STYLES`; crossing markers :data:`CROSSING_MARKERS`.
 * **Axis labels** are mathtext with units: :data:`LABELS`.
@@ -18,6 +18,7 @@ import contextlib
 
 __all__ = [
     "OKABE_ITO",
+    "TOL_MUTED",
     "CONFIG_COLOURS",
     "CONFIG_LINESTYLES",
     "config_style",
@@ -165,24 +166,39 @@ def config_label(name, labels=None):
     return _CONFIG_LABELS.get(name, name)
 
 
-#: Modes (dominant degree of freedom) by line style and a grey-blue scale.
+#: Paul Tol's "muted" qualitative palette (colour-blind safe); the modes take these hues,
+#: which no configuration uses, so a mode and a configuration never share a colour.
+TOL_MUTED = {
+    "indigo": "#332288",
+    "rose": "#CC6677",
+    "green": "#117733",
+    "wine": "#882255",
+    "olive": "#999933",
+    "teal": "#44AA99",
+    "cyan": "#88CCEE",
+    "purple": "#AA4499",
+    "pale grey": "#BBBBBB",
+}
+
+#: Modes (the branch's identity where it starts): one hue, one marker and one line style
+#: each, the same in V-g, V-f and locus figures.  The markers sit on computed points.
 MODE_STYLES = {
-    "heave": dict(color="#08306B", ls="-"),
-    "pitch": dict(color="#2171B5", ls="--"),
-    "flap": dict(color="#6BAED6", ls="-."),
-    "actuator": dict(color="#525252", ls=":"),
-    "streamwise": dict(color="#969696", ls=(0, (5, 1, 1, 1))),
-    "wake": dict(color="#BDBDBD", ls=(0, (1, 1))),
+    "heave": dict(color=TOL_MUTED["indigo"], ls="-", marker="D"),
+    "pitch": dict(color=TOL_MUTED["rose"], ls="--", marker="P"),
+    "flap": dict(color=TOL_MUTED["green"], ls="-.", marker="h"),
+    "actuator": dict(color=TOL_MUTED["wine"], ls=":", marker="p"),
+    "streamwise": dict(color=TOL_MUTED["olive"], ls=(0, (5, 1, 1, 1)), marker="H"),
+    "wake": dict(color=TOL_MUTED["pale grey"], ls=(0, (1, 1)), marker="."),
 }
 
 
 #: Several flap modes (``flap1``, ``flap2``, ...): the first keeps the flap's style, the
-#: others darker blues with their own dashes (cycled beyond four).
+#: others their own hue, marker and dashes (cycled beyond four).
 FLAP_MODE_STYLES = (
     MODE_STYLES["flap"],
-    dict(color="#4292C6", ls=(0, (4, 1.5, 1, 1.5, 1, 1.5))),
-    dict(color="#9ECAE1", ls=(0, (7, 2))),
-    dict(color="#3182BD", ls=(0, (2, 1))),
+    dict(color=TOL_MUTED["teal"], ls=(0, (4, 1.5, 1, 1.5, 1, 1.5)), marker="8"),
+    dict(color=TOL_MUTED["purple"], ls=(0, (7, 2)), marker="d"),
+    dict(color=TOL_MUTED["cyan"], ls=(0, (2, 1)), marker="*"),
 )
 
 
@@ -194,7 +210,7 @@ def _flap_index(mode):
 
 
 def mode_style(mode):
-    """Line keywords of a mode (``color``, ``ls``); unknown modes dark grey, solid.
+    """Line keywords of a mode (``color``, ``ls``, ``marker``); unknown modes dark grey, solid.
 
     Parameters
     ----------
@@ -204,7 +220,7 @@ def mode_style(mode):
     j = _flap_index(mode)
     if j is not None:
         return dict(FLAP_MODE_STYLES[(j - 1) % len(FLAP_MODE_STYLES)])
-    return dict(MODE_STYLES.get(mode, dict(color="0.25", ls="-")))
+    return dict(MODE_STYLES.get(mode, dict(color="0.25", ls="-", marker="o")))
 
 
 def mode_label(mode):

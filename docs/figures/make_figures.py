@@ -50,7 +50,7 @@ STUDIES = {
 
 
 def _save(fig, name):
-    fig.savefig(os.path.join(HERE, f"{name}.png"), dpi=110)
+    fig.savefig(os.path.join(HERE, f"{name}.png"), dpi=150)
     print("wrote", name)
 
 
