@@ -110,7 +110,7 @@ def _data_points(ax, per_segment=12):
 
 def legend_overlaps(fig):
     """(legend, axes, number of data points under it) of every legend box over plotted data."""
-    fig.canvas.draw()
+    fig.draw_without_rendering()
     bad = []
     for leg in _legends(fig):
         box = leg.get_window_extent().shrunk(0.98, 0.98)
@@ -132,25 +132,29 @@ def legend_overlaps(fig):
 
 
 def frequency_axes_set_by_outliers(fig, factor=2.0, q=0.97):
-    """Frequency axes whose upper limit exceeds ``factor`` times the ``q`` quantile of the
-    plotted values (one spike setting the scale)."""
-    bad = []
+    """Frequency axes whose upper limit exceeds ``factor`` times the largest ``q`` quantile of
+    a plotted curve (one spike of a few points setting the scale).  The axes of a row sharing
+    their limits (a row of the V-g grid) are judged together."""
+    fig.draw_without_rendering()
+    groups = {}
     for ax in fig.axes:
-        if (
-            not ax.get_visible()
-            or "frequency" not in ax.get_ylabel()
-            or "[Hz]" not in (ax.get_ylabel())
-        ):
+        if not (ax.get_visible() and ax.axison):
             continue
-        ys = [
-            np.asarray(ln.get_ydata(), float)
-            for ln in ax.get_lines()
-            if ln.get_transform() == ax.transData and len(ln.get_ydata()) > 2
-        ]
-        y = np.concatenate(ys) if ys else np.empty(0)
-        y = y[np.isfinite(y) & (y > 0)]
-        if y.size and ax.get_ylim()[1] > factor * np.quantile(y, q):
-            bad.append((ax.get_title(), ax.get_ylim()[1], np.quantile(y, q)))
+        key = (ax.get_ylim(), ax.get_yscale(), round(ax.get_position().y0, 3))
+        groups.setdefault(key, []).append(ax)
+    bad = []
+    for (ylim, _, _), axs in groups.items():
+        if not any("frequency" in a.get_ylabel() and "[Hz]" in a.get_ylabel() for a in axs):
+            continue
+        tops = []
+        for ax in axs:
+            for ln in ax.get_lines():
+                if ln.get_transform() != ax.transData or len(ln.get_ydata()) <= 2:
+                    continue
+                y = np.nan_to_num(np.asarray(ln.get_ydata(), float), nan=0.0, posinf=0.0)
+                tops.append(np.quantile(y, q))
+        if tops and ylim[1] > factor * max(tops):
+            bad.append((axs[0].get_title(), ylim[1], max(tops)))
     return bad
 
 
@@ -492,3 +496,158 @@ def test_flutter_mode_normalised_where_the_flap_dominates():
     q[0] /= m.section.b
     qw = np.abs(q * np.array([1.0, 1.0, abs(m.flap.shape.u_te)]))
     np.testing.assert_allclose(fm.amplitude, qw / qw.max(), rtol=1e-5, atol=1e-9)
+
+
+# -- the three checks of every figure, tested on figures built to fail them, then run over
+# -- the package's figures
+
+
+def test_the_checks_catch_what_they_are_for():
+    # a legend over the data
+    fig = Figure(layout="constrained")
+    ax = fig.subplots()
+    t = np.linspace(0, 1, 50)
+    ax.plot(t, np.ones_like(t), label="a")
+    ax.legend(loc="center")
+    assert legend_overlaps(fig)
+    # the same figure with the legend beside the axes passes
+    fig = Figure(layout="constrained")
+    ax = fig.subplots()
+    ax.plot(t, np.ones_like(t), label="a")
+    style.legend_outside(ax)
+    assert not legend_overlaps(fig)
+    # a frequency axis set by one spike
+    fig = Figure(layout="constrained")
+    ax = fig.subplots()
+    f = np.full(300, 5.0)
+    f[30] = 520.0
+    ax.plot(np.arange(300), f)
+    ax.set_ylabel(style.LABELS["freq_hz"])
+    assert frequency_axes_set_by_outliers(fig)
+    ax.set_ylim(0, 7)
+    assert not frequency_axes_set_by_outliers(fig)
+    # one colour, two meanings
+    fig = Figure(layout="constrained")
+    ax = fig.subplots()
+    ax.plot(t, t, color=style.CONFIG_COLOURS["dp_029"], label="Δp at ε=-0.029")
+    ax.plot(t, t**2, color=style.CONFIG_COLOURS["dp_029"], ls="-.", label="quasi-steady")
+    style.legend_outside(ax)
+    assert colours_with_two_meanings(fig)
+
+
+def _grid(res):
+    fig = Figure(layout="constrained")
+    plot_stability_grid(res, [LABELS[c] for c in CONFIGURATIONS], fig=fig)
+    return fig
+
+
+def _single(res):
+    fig = Figure(layout="constrained", figsize=(10, 5.8))
+    res[3].plot(axes=fig.subplots(2, 1, sharex=True))
+    return fig
+
+
+def _root_locus(res):
+    fig = Figure(layout="constrained", figsize=(8.5, 5))
+    root_locus(reference_model("heave"), 60.0).plot(ax=fig.subplots(), upper_only=True)
+    return fig
+
+
+def _speed_locus(res):
+    from aeroservo.analysis.loci import speed_locus
+
+    fig = Figure(layout="constrained", figsize=(8.5, 5))
+    speed_locus(reference_model("dp_08"), n=120).plot(ax=fig.subplots())
+    return fig
+
+
+def _gust_step(res):
+    steps = [gust_step(reference_model(n), 60.0, T=0.6, n=301) for n in ("flap", "heave", "dp_08")]
+    fig = Figure(layout="constrained", figsize=(7.5, 7.5))
+    from aeroservo.plotting.loci import plot_gust_step
+
+    plot_gust_step(steps, axes=fig.subplots(3, 1, sharex=True))
+    return fig
+
+
+def _gust_psd(res):
+    models = {c: reference_model(c) for c in ("flap", "heave", "aoa_le", "dp_029")}
+    psd = modes.load_psd(models, 60.0, TurbulenceSpectrum(), n=200)
+    fig = Figure(layout="constrained", figsize=(7.5, 5))
+    psd.plot(ax=fig.subplots())
+    return fig
+
+
+def _loop(res):
+    m = reference_model("dp_08")
+    fig = Figure(layout="constrained", figsize=(12.5, 5.2))
+    gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 1))
+    a1 = fig.add_subplot(gs[0, 0])
+    axes = [a1, fig.add_subplot(gs[1, 0], sharex=a1), fig.add_subplot(gs[:, 1])]
+    modes.loop_response(m, 60.0, n=400).plot(axes=axes, ultimate_gain=ultimate_gain(m, 60.0))
+    return fig
+
+
+def _fig5(res):
+    r = studies.flap_stiffness(ratios=[1.0, 2.0, 3.0, 4.0, 6.0], n=60, quiet=True)
+    fig = Figure(layout="constrained")
+    r.plot(ax=fig.subplots())
+    return fig
+
+
+def _fig6(res):
+    r = studies.controllers(ratios=[1.0, 2.0, 5.0, 8.5], n=60, quiet=True)
+    fig = Figure(layout="constrained")
+    r.plot(panels=True, fig=fig)
+    return fig
+
+
+def _fig7(res):
+    r = studies.control_lag(t_halves=[0.0, 0.002, 0.007, 0.03], n=60, quiet=True)
+    fig = Figure(layout="constrained")
+    r.plot(panels=True, fig=fig, scale=1000.0)
+    return fig
+
+
+def _flutter_mode(res):
+    m = reference_model("flap")
+    fig = Figure(layout="constrained", figsize=(11, 3.8))
+    modes.flutter_mode(m, res[CONFIGURATIONS.index("flap")]).plot(axes=fig.subplots(1, 2))
+    return fig
+
+
+def _indicial(res):
+    from aeroservo.model.aerodynamics import FLAT_PLATE, RISO_B1_18
+    from aeroservo.paper.theodorsen import theodorsen_function
+    from aeroservo.plotting import diagnostics
+
+    k = np.logspace(-3, 1, 100)
+    fig = Figure(layout="constrained", figsize=(10.5, 3.8))
+    diagnostics.plot_indicial_functions(
+        k,
+        {s.name: s.C(k) for s in (FLAT_PLATE, JONES, RISO_B1_18)},
+        theodorsen_function(k),
+        ax=fig.subplots(1, 2, sharex=True),
+    )
+    return fig
+
+
+FIGURES = {
+    "stability grid": _grid,
+    "res.plot()": _single,
+    "root locus": _root_locus,
+    "speed locus": _speed_locus,
+    "gust step": _gust_step,
+    "gust PSD": _gust_psd,
+    "loop Bode/Nyquist": _loop,
+    "paper Fig. 5": _fig5,
+    "paper Fig. 6": _fig6,
+    "paper Fig. 7": _fig7,
+    "flutter mode": _flutter_mode,
+    "indicial functions": _indicial,
+}
+
+
+@pytest.mark.parametrize("name", list(FIGURES))
+def test_package_figures_pass_the_checks(name, results):
+    check_figure(FIGURES[name](results))

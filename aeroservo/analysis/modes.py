@@ -327,7 +327,8 @@ def loop_response(model, U, f_range=(0.1, 500.0), n=2000):
     f_range : (float, float)
         Frequency range [Hz].
     n : int
-        Number of frequencies (log grid).
+        Number of frequencies of the log grid; 81 more are added across the half-power band
+        of each lightly damped pole (``ζ < 0.2``) in the range, so resonances are resolved.
     """
     import control as ct
 
@@ -335,6 +336,13 @@ def loop_response(model, U, f_range=(0.1, 500.0), n=2000):
 
     G = loop_transfer(model, U)
     f = np.logspace(math.log10(f_range[0]), math.log10(f_range[1]), int(n))
+    extra = []
+    for p in np.asarray(G.poles()):
+        fn, zeta = abs(p) / (2 * math.pi), -p.real / max(abs(p), 1e-300)
+        if 0 <= zeta < 0.2 and p.imag > 0 and f_range[0] < fn < f_range[1]:
+            extra.append(fn * (1 + max(zeta, 1e-4) * np.linspace(-10, 10, 81)))
+    if extra:
+        f = np.unique(np.clip(np.concatenate([f, *extra]), f_range[0], f_range[1]))
     resp = np.asarray(G(1j * 2 * math.pi * f)).reshape(-1)
     gm, pm, wcg, wcp = ct.margin(G)
 

@@ -5,7 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import CONFIG_COLOURS, LABELS, OKABE_ITO, config_label, config_style, rc_context
+from .style import (
+    CONFIG_COLOURS,
+    LABELS,
+    OKABE_ITO,
+    config_label,
+    config_style,
+    legend_outside,
+    rc_context,
+)
 
 __all__ = [
     "plot_flutter_mode",
@@ -14,6 +22,7 @@ __all__ = [
     "plot_indicial_functions",
     "plot_load_psd",
     "plot_loop_response",
+    "encirclements",
 ]
 
 _DOF_LABELS = {
@@ -261,7 +270,7 @@ def plot_indicial_functions(k, curves, reference=None, ax=None, reference_label=
         axes[1].set_ylabel(r"$\mathrm{Im}\,C(k) = G$ [-]")
         for a in axes:
             a.set_xlabel(LABELS["k"])
-        axes[0].legend()
+        legend_outside(axes[1])
         axes[0].set_title("Lift deficiency: in phase")
         axes[1].set_title("Lift deficiency: lag")
     return axes
@@ -285,7 +294,7 @@ def plot_load_psd(result, ax=None):
                 result.frequency_hz,
                 p,
                 lw=1.6,
-                label=f"{config_label(name, result.labels)} (σ = {result.std(name):.3g} {result.unit} over the plotted band)",
+                label=f"{config_label(name, result.labels)}: σ = {result.std(name):.3g} {result.unit}",
                 **st,
             )
         ax.set_xlabel(r"frequency $f$ [Hz]")
@@ -295,22 +304,81 @@ def plot_load_psd(result, ax=None):
         ax.set_title(
             rf"Gust load spectra at $U_0$ = {result.U:g} m/s ({kind}, $\sigma_w$ = {s.sigma:g} m/s, $L$ = {s.L:g} m)"
         )
-        ax.legend(fontsize="small")
+        legend_outside(ax, title="σ over the plotted band", side="below", ncol=2)
     return ax
 
 
-def plot_loop_response(resp, axes=None, ultimate_gain=None):
-    """Bode magnitude, phase and Nyquist plot of the broken loop, gain margin marked.
+def encirclements(response):
+    """Clockwise encirclements of ``-1`` by the closed Nyquist curve of ``response``.
 
-    The gain margin ``GM`` (where the phase crosses -180°) is the factor on the
-    controller gains at which the closed loop reaches the stability boundary: the
-    ultimate gain ``K_u`` of Ziegler-Nichols tuning.
+    ``response`` is ``G(iω)`` on increasing ``ω > 0`` from near 0 to beyond the bandwidth; the
+    curve for ``ω < 0`` is its mirror image, so the count is twice the clockwise turn of
+    ``G + 1`` over ``ω > 0`` in whole turns (the count of python-control's
+    ``nyquist_response`` for a strictly proper loop without imaginary-axis poles).
+
+    Parameters
+    ----------
+    response : array_like of complex
+    """
+    g = np.asarray(response, complex) + 1.0
+    turn = -np.sum(np.diff(np.unwrap(np.angle(g))))
+    return int(np.round(turn / np.pi))
+
+
+def _wrap_phase(G, lower=-360.0):
+    """Phase [deg] wrapped into ``[lower, lower + 360)`` (python-control's ``wrap_phase``
+    with a lower bound), NaN inserted where it wraps so no line joins the two edges."""
+    phase = np.mod(np.degrees(np.unwrap(np.angle(G))) - lower, 360.0) + lower
+    jump = np.abs(np.diff(phase)) > 180.0
+    return np.insert(phase, np.flatnonzero(jump) + 1, np.nan), np.insert(
+        np.arange(len(phase), dtype=float), np.flatnonzero(jump) + 1, np.nan
+    )
+
+
+def _math_name(name):
+    """``A_dp`` as mathtext ``$A_{dp}$`` (names without an underscore unchanged)."""
+    head, _, tail = name.partition("_")
+    return f"${head}_{{{tail}}}$" if tail else name
+
+
+def _arrows(ax, x, y, color, n=4, reverse=False):
+    """``n`` arrowheads along the visible part of the curve ``(x, y)``, spaced by arc length,
+    pointing to increasing index (or decreasing with ``reverse``)."""
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    inside = (x > x0) & (x < x1) & (y > y0) & (y < y1)
+    idx = np.flatnonzero(inside[:-1] & inside[1:])
+    if idx.size < 2:
+        return
+    seg = np.hypot(np.diff(x)[idx], np.diff(y)[idx])
+    arc = np.cumsum(seg)
+    for t in (np.arange(n) + 0.5) / n * arc[-1]:
+        i = idx[min(np.searchsorted(arc, t), idx.size - 1)]
+        a, b = (i + 1, i) if reverse else (i, i + 1)
+        ax.annotate(
+            "",
+            xy=(x[b], y[b]),
+            xytext=(x[a], y[a]),
+            arrowprops=dict(arrowstyle="-|>", color=color, lw=0, mutation_scale=12),
+        )
+
+
+def plot_loop_response(resp, axes=None, ultimate_gain=None):
+    """Bode magnitude, phase and Nyquist plot of the broken loop, margins marked.
+
+    The phase is wrapped into [-360°, 0°) (python-control's ``wrap_phase`` with that lower
+    bound), so the phase crossover is where the curve crosses the -180° line; the gain margin
+    ``GM`` (the factor on the controller gains at which the closed loop reaches the stability
+    boundary, the ultimate gain ``K_u`` of Ziegler-Nichols tuning as a multiple of the model's
+    gains) is marked in both Bode panels, the phase margin too where ``|G|`` crosses 1.  The
+    Nyquist curve carries arrows toward increasing ``ω`` and the count of encirclements of
+    ``-1`` (:func:`encirclements`).
 
     Parameters
     ----------
     resp : LoopResponse
     ultimate_gain : UltimateGain, optional
-        Its ``k_u`` and frequency are marked for comparison.
+        Its ``k_u`` (multiplier and absolute gain) is written on the magnitude panel.
     axes : three matplotlib axes, optional
         Magnitude, phase, Nyquist.
     """
@@ -318,7 +386,7 @@ def plot_loop_response(resp, axes=None, ultimate_gain=None):
 
     with rc_context():
         if axes is None:
-            fig = plt.figure(figsize=(12, 4.6), layout="constrained")
+            fig = plt.figure(figsize=(12.5, 5.2), layout="constrained")
             gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 1))
             a1 = fig.add_subplot(gs[0, 0])
             a2 = fig.add_subplot(gs[1, 0], sharex=a1)
@@ -326,57 +394,78 @@ def plot_loop_response(resp, axes=None, ultimate_gain=None):
             axes = np.array([a1, a2, a3])
         a1, a2, a3 = axes
         f, G = resp.frequency_hz, resp.response
-        col = OKABE_ITO["blue"]
-        a1.loglog(f, np.abs(G), color=col, lw=1.6, label=r"$|G(i\omega)|$")
-        phase = np.degrees(np.unwrap(np.angle(G)))
-        a2.semilogx(f, phase, color=col, lw=1.6)
-        gm = resp.gain_margin
-        if np.isfinite(gm) and np.isfinite(resp.f_gain_margin):
-            fg = resp.f_gain_margin
+        col, mark = OKABE_ITO["blue"], OKABE_ITO["vermillion"]
+        a1.loglog(
+            f,
+            np.abs(G),
+            color=col,
+            lw=1.6,
+            label=r"$G(i\omega)$ (Nyquist: dashed for $\omega < 0$)",
+        )
+        phase, at = _wrap_phase(G)
+        fw = np.interp(at, np.arange(len(f)), f)
+        a2.semilogx(fw, phase, color=col, lw=1.6)
+        a2.axhline(-180.0, color="0.4", lw=0.8, ls=":", label="phase $-180°$ (crossover)")
+        a1.axhline(1.0, color="0.4", lw=0.8, ls=(0, (1, 3)), label=r"$|G| = 1$ (gain crossover)")
+        gm, fg = resp.gain_margin, resp.f_gain_margin
+        if np.isfinite(gm) and np.isfinite(fg):
+            a1.plot([fg, fg], [1.0 / gm, 1.0], color=mark, lw=2.5)
             a1.plot(
-                [fg, fg],
-                [1.0 / gm, 1.0],
-                color=OKABE_ITO["vermillion"],
-                lw=2.5,
-                label=f"gain margin GM = {gm:.3g} (at {fg:.3g} Hz)",
+                [fg],
+                [1.0 / gm],
+                "o",
+                color=mark,
+                label=f"gain margin GM = {gm:.3g} at {fg:.3g} Hz\n(Nyquist: $-1/$GM = {-1 / gm:.3g})",
             )
-            a1.plot([fg], [1.0 / gm], "o", color=OKABE_ITO["vermillion"])
-            a2.axvline(fg, color=OKABE_ITO["vermillion"], lw=0.8, ls="--")
-        a1.axhline(1.0, color="0.4", lw=0.8, ls=":", label=r"$|G| = 1$")
-        for m in range(-5, 6):
-            if phase.min() - 10 < -180 + 360 * m < phase.max() + 10:
-                a2.axhline(-180 + 360 * m, color="0.4", lw=0.8, ls=":")
+            a2.plot([fg], [-180.0], "o", color=mark)
+        pm, fp = resp.phase_margin, resp.f_phase_margin
+        if np.isfinite(pm) and np.isfinite(fp):
+            p_at = -180.0 + pm
+            a1.plot(
+                [fp],
+                [1.0],
+                "D",
+                color=OKABE_ITO["reddish purple"],
+                label=f"phase margin PM = {pm:.3g}° at {fp:.3g} Hz",
+            )
+            a2.plot([fp, fp], [-180.0, p_at], color=OKABE_ITO["reddish purple"], lw=2.5)
+            a2.plot([fp], [p_at], "D", color=OKABE_ITO["reddish purple"])
+        a2.set_ylim(-360, 0)
+        a2.set_yticks(np.arange(-360, 1, 90))
         a1.set_ylabel(r"$|G(i\omega)|$ [-]")
         a2.set_ylabel(r"phase of $G$ [deg]")
         a2.set_xlabel(r"frequency $f = \omega/2\pi$ [Hz]")
-        a1.legend(fontsize="small")
+        h1, l1 = a1.get_legend_handles_labels()
+        h2, l2 = a2.get_legend_handles_labels()
+        if ultimate_gain is not None:
+            ref = getattr(ultimate_gain, "reference", None) or {}
+            gains = ", ".join(
+                f"{_math_name(k)} = {ultimate_gain.k_u * v:.4g}" for k, v in ref.items()
+            )
+            text = rf"Ziegler-Nichols $K_u$ = {ultimate_gain.k_u:.3g} × the model's gain"
+            h1.append(plt.Line2D([], [], ls="none"))
+            l1.append(text + (f"\n(absolute: {gains})" if gains else ""))
+        legend_outside(a1, h1 + h2, l1 + l2)
         a1.set_title(rf"{resp.label}: broken loop at $U_0$ = {resp.U:g} m/s")
-        a3.plot(G.real, G.imag, color=col, lw=1.4, label=r"$G(i\omega)$, $\omega > 0$")
-        a3.plot(G.real, -G.imag, color=col, lw=1.0, ls="--", label=r"$\omega < 0$")
+        a3.plot(G.real, G.imag, color=col, lw=1.4)
+        a3.plot(G.real, -G.imag, color=col, lw=1.0, ls="--")
         a3.plot([-1], [0], "+", color="k", ms=12, mew=2, label="critical point $-1$")
         if np.isfinite(gm) and gm > 0:
-            a3.plot(
-                [-1.0 / gm],
-                [0],
-                "o",
-                color=OKABE_ITO["vermillion"],
-                label=rf"$-1/\mathrm{{GM}}$ = {-1 / gm:.3g}",
-            )
-        if ultimate_gain is not None:
-            a1.annotate(
-                rf"Ziegler-Nichols $K_u$ = {ultimate_gain.k_u:.3g}",
-                (0.02, 0.05),
-                xycoords="axes fraction",
-                fontsize="small",
-            )
+            a3.plot([-1.0 / gm], [0], "o", color=mark)
         a3.axhline(0, color="0.6", lw=0.6)
         a3.axvline(0, color="0.6", lw=0.6)
         r = max(1.3, 1.5 / gm if np.isfinite(gm) and gm > 0 else 1.3)
         a3.set_xlim(-r, r)
         a3.set_ylim(-r, r)
         a3.set_aspect("equal")
+        _arrows(a3, G.real, G.imag, col)
+        _arrows(a3, G.real, -G.imag, col, reverse=True)
         a3.set_xlabel(r"$\mathrm{Re}\,G$ [-]")
         a3.set_ylabel(r"$\mathrm{Im}\,G$ [-]")
-        a3.set_title("Nyquist plot (near the critical point)")
-        a3.legend(fontsize="small", loc="lower left")
+        n_cw = encirclements(G)
+        a3.set_title(
+            "Nyquist plot near $-1$ (arrows: $\\omega$ up)\n"
+            f"{n_cw} clockwise encirclement{'s' if n_cw != 1 else ''} of $-1$"
+        )
+        legend_outside(a3, side="below", ncol=2)
     return axes

@@ -14,6 +14,7 @@ from .style import (
     OKABE_ITO,
     config_label,
     config_style,
+    legend_outside,
     mode_label,
     mode_style,
     rc_context,
@@ -26,6 +27,7 @@ __all__ = [
     "plot_gust_step",
     "plot_load_alleviation",
     "plot_tradeoff",
+    "zeta_grid",
 ]
 
 _HZ = 1.0 / (2 * np.pi)
@@ -62,6 +64,70 @@ def _limits(points, ref, pad=0.1):
     return (x0 - pad * w, x1 + pad * w), (-y, y)
 
 
+def zeta_grid(ax, zetas=(0.02, 0.05, 0.1, 0.2, 0.4, 0.7), upper_only=False, labels=True):
+    """Lines of constant damping ratio and circles of constant natural frequency (Hz) in the
+    current limits of a pole plot in Hz: python-control's ``grid=True`` (``sgrid``).
+
+    Drawn as line collections in light grey beneath the data; ``ζ`` labelled at the edge.
+
+    Parameters
+    ----------
+    ax : matplotlib axes (pole plane in Hz, limits set).
+    zetas : sequence of float
+        Damping ratios of the rays.
+    upper_only : bool
+        Rays in the upper half plane only.
+    labels : bool
+        Write the damping ratios at the top edge (those at least 7 % of the width apart).
+    """
+    from matplotlib.collections import LineCollection
+
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    R = 1.5 * max(abs(x0), abs(x1), abs(y0), abs(y1))
+    kw = dict(colors="0.82", linewidths=0.6, zorder=0, label="_zeta grid")
+    rays, last = [], None
+    for z in zetas:
+        d = np.array([-z, np.sqrt(1 - z * z)]) * R
+        rays.append([(0, 0), tuple(d)])
+        if not upper_only:
+            rays.append([(0, 0), (d[0], -d[1])])
+        # label where the ray leaves the top of the view
+        if d[1] > 0 and y1 > 0:
+            xt = -z / np.sqrt(1 - z * z) * y1 * 0.97
+            if labels and x0 < xt < x1 and (last is None or last - xt > 0.07 * (x1 - x0)):
+                last = xt
+                ax.text(
+                    xt,
+                    y1 * 0.97,
+                    f"ζ={z:g}",
+                    fontsize=7,
+                    color="0.5",
+                    ha="center",
+                    va="top",
+                    clip_on=True,
+                    zorder=0,
+                )
+    ax.add_collection(LineCollection(rays, **kw))
+    t = np.linspace(np.pi / 2, 3 * np.pi / 2 if not upper_only else np.pi, 100)
+    circles = []
+    for w in ax.get_yticks():
+        if w > 0:
+            circles.append(np.c_[w * np.cos(t), w * np.sin(t)])
+    ax.add_collection(LineCollection(circles, **kw))
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+
+
+def _visible(ax):
+    """Drop the labels of lines that lie wholly outside the view (no legend entry for a mark
+    that is not there)."""
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    for line in ax.get_lines():
+        x, y = (np.asarray(v, float) for v in line.get_data())
+        if x.size and not np.any((x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)):
+            line.set_label("_" + line.get_label())
+
+
 def _arrow(ax, z, i, color):
     """An arrowhead along the branch ``z`` at index ``i`` (direction of increasing index)."""
     if i + 1 >= len(z) or not (np.isfinite(z[i]) and np.isfinite(z[i + 1])) or z[i] == z[i + 1]:
@@ -80,9 +146,10 @@ def plot_root_locus(result, ax=None, xlim=None, ylim=None, upper_only=False, gai
 
     The branches (python-control's ``root_locus_map``) run from the open-loop poles
     (``k = 0``, ``×``) towards the loop's zeros (``○``; zeros in the right half plane
-    ringed red: the branches that end there go unstable at high gain); arrows point to
+    ringed purple: the branches that end there go unstable at high gain); arrows point to
     increasing ``k``, small dots mark ``gain_ticks``, black dots Table 1's ``k = 1``,
-    stars the stability changes (labelled with ``k``).
+    stars the stability changes (labelled with ``k``); a ``ζ``/``ω_n`` grid
+    (:func:`zeta_grid`) beneath; the legend beside the axes lists only marks in view.
 
     Parameters
     ----------
@@ -138,7 +205,7 @@ def plot_root_locus(result, ax=None, xlim=None, ylim=None, upper_only=False, gai
                     rhp.imag,
                     "o",
                     mfc="none",
-                    color=OKABE_ITO["vermillion"],
+                    color=OKABE_ITO["reddish purple"],
                     ms=12,
                     mew=2,
                     label="zeros in the right half plane",
@@ -172,15 +239,65 @@ def plot_root_locus(result, ax=None, xlim=None, ylim=None, upper_only=False, gai
         ax.axvline(0.0, color="k", lw=0.6)
         ax.set_xlim(xlim or xl)
         ax.set_ylim(ylim or ((0, yl[1]) if upper_only else yl))
+        zeta_grid(ax, upper_only=upper_only)
+        _visible(ax)
         return _finish(ax, rf"{result.label}: root locus over the gain, $U_0$ = {result.U:.4g} m/s")
 
 
-def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True):
-    """Closed-loop poles over ``U0`` in Hz, line style by dominant degree of freedom.
+def _speed_branches(ax, r, lam, hide_wake, arrows=True):
+    """Draw the upper halves of the branches of ``r`` (``lam`` in Hz) in their start
+    identity's style, markers on computed speeds; returns the identities drawn."""
+    from .stability import _markevery, branch_identity
 
-    ``×`` the poles at the lowest speed, arrows toward increasing ``U0``; flutter
-    (``o``) and divergence (``□``) crossings marked on the imaginary axis and labelled
-    with their speed.
+    drawn = []
+    for j in range(lam.shape[1]):
+        z = lam[:, j]
+        if np.all(z.imag < -1e-9 * (np.abs(z) + 1)):
+            continue  # the conjugate of a branch drawn
+        g = branch_identity(r, j)
+        if hide_wake and g == "wake":
+            continue
+        st = mode_style(g)
+        ax.plot(
+            z.real,
+            np.abs(z.imag),
+            lw=1.3,
+            ms=3.2,
+            markevery=_markevery(len(z), j),
+            label=mode_label(g),
+            **st,
+        )
+        drawn.append(g)
+        if arrows:
+            _arrow(ax, z.real + 1j * np.abs(z.imag), len(r.U) // 2, st["color"])
+    return drawn
+
+
+def _zoom_box(r, lam):
+    """Limits [Hz] of the region around the imaginary axis where the low-frequency modes
+    start and cross (None when nothing crosses below a fifth of the largest frequency)."""
+    f_all = np.abs(lam.imag[np.isfinite(lam)])
+    f_top = f_all.max() if f_all.size else 0.0
+    fs = [abs(c.eigenvalue.imag) * _HZ for c in r.crossings if np.isfinite(c.eigenvalue)]
+    low = [f for f in fs if f < 0.2 * f_top]
+    if not low or f_top <= 0:
+        return None
+    start = np.abs(lam[0].imag[np.isfinite(lam[0])])
+    y1 = 1.25 * max(max(low), start[start < 0.2 * f_top].max(initial=0.0), 1.0)
+    near = lam[np.isfinite(lam) & (np.abs(lam.imag) < y1)]
+    w = max(np.percentile(np.abs(near.real), 60) if near.size else 1.0, 0.5)
+    return (-1.5 * w, 0.8 * w), (0.0, y1)
+
+
+def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True, zoom=True):
+    """Closed-loop poles over ``U0`` in Hz (upper half plane), one style per mode.
+
+    Each branch is drawn in the hue, marker and line style of its identity where it starts
+    (as in the V-g figure), markers on computed speeds, arrows toward increasing ``U0``;
+    ``×`` the poles at the lowest speed; flutter (``o``) and divergence (``□``) crossings
+    marked on the imaginary axis and labelled with their speed; a ``ζ``/``ω_n`` grid beneath;
+    with ``zoom``, an inset enlarges the region near the origin where the low-frequency
+    modes cross.
 
     Parameters
     ----------
@@ -190,11 +307,13 @@ def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True):
         Limits [Hz].
     hide_wake : bool
         Leave out wake-dominated branches.
+    zoom : bool
+        Draw the inset.
     """
     with rc_context():
-        ax = _ax(ax)
+        ax = _ax(ax, (8.5, 5))
         r = locus.result
-        lam, modes = r.eigenvalues * _HZ, r.modes
+        lam = r.eigenvalues * _HZ
         osc = lam[np.isfinite(lam) & (np.abs(lam.imag) > 1e-6)]
         if xlim is None:
             lo = np.percentile(osc.real, 1) if osc.size else -10
@@ -202,52 +321,68 @@ def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True):
             w = hi - lo
             xlim = (lo - 0.1 * w, hi + 0.1 * w)
         if ylim is None:
-            y = (np.abs(osc.imag).max() if osc.size else 10.0) * 1.1
-            ylim = (-y, y)
-        for j in range(lam.shape[1]):
-            for g in dict.fromkeys(modes[:, j]):
-                if hide_wake and g == "wake":
+            ylim = (0.0, (np.abs(osc.imag).max() if osc.size else 10.0) * 1.1)
+        axes = [ax]
+        box = _zoom_box(r, lam) if zoom else None
+        if box is not None:
+            inset = ax.inset_axes([0.04, 0.34, 0.42, 0.54])
+            axes.append(inset)
+        for k, a in enumerate(axes):
+            _speed_branches(a, r, lam, hide_wake, arrows=k == 0)
+            keep = np.array([branch_identity_ok(r, j, hide_wake) for j in range(lam.shape[1])])
+            p0 = lam[0][keep]
+            p0 = p0[p0.imag >= -1e-9]
+            a.plot(
+                p0.real,
+                np.abs(p0.imag),
+                "x",
+                color="k",
+                ms=7,
+                label=rf"poles at $U_0$ = {r.U[0]:g} m/s",
+            )
+            for c in r.crossings:
+                if c.kind not in ("flutter", "divergence"):
                     continue
-                z = np.where(modes[:, j] == g, lam[:, j], np.nan)
-                st = mode_style(g)
-                ax.plot(z.real, z.imag, lw=1.3, label=mode_label(g), **st)
-            if not (hide_wake and modes[0, j] == "wake"):
-                _arrow(ax, lam[:, j], len(r.U) // 2, mode_style(modes[len(r.U) // 2, j])["color"])
-        p0 = lam[0]
-        keep = ~((modes[0] == "wake") & hide_wake)
-        ax.plot(
-            p0[keep].real,
-            p0[keep].imag,
-            "x",
-            color="k",
-            ms=7,
-            label=rf"poles at $U_0$ = {r.U[0]:g} m/s",
-        )
-        for c in r.crossings:
-            if c.kind not in ("flutter", "divergence"):
-                continue
-            f = c.eigenvalue.imag * _HZ
-            ax.plot(
-                [0, 0],
-                [f, -f] if c.kind == "flutter" else [0, 0],
-                CROSSING_MARKERS[c.kind],
-                ms=9,
-                mfc="none",
-                mec="k",
-                mew=1.2,
-                label=f"{c.kind} crossing (speed in m/s)",
-            )
-            ax.annotate(
-                f"{c.U:.1f} m/s",
-                (0, abs(f)),
-                textcoords="offset points",
-                xytext=(6, 2),
-                fontsize="small",
-            )
-        ax.axvline(0.0, color="k", lw=0.6)
+                f = abs(c.eigenvalue.imag) * _HZ if c.kind == "flutter" else 0.0
+                a.plot(
+                    [0],
+                    [f],
+                    CROSSING_MARKERS[c.kind],
+                    ms=9,
+                    mfc="none",
+                    mec="k",
+                    mew=1.2,
+                    label=f"{c.kind} crossing (speed in m/s)",
+                )
+                lim = box[1] if (k == 1 and box) else ylim
+                if k == 1 or f > (box[1][1] if box else -1) or box is None:
+                    if lim[0] <= f <= lim[1]:
+                        a.annotate(
+                            f"{c.U:.1f} m/s",
+                            (0, f),
+                            textcoords="offset points",
+                            xytext=(6, 2),
+                            fontsize="small",
+                        )
+            a.axvline(0.0, color="k", lw=0.6)
         ax.set_xlim(xlim)
         ax.set_ylim(ylim)
+        zeta_grid(ax, upper_only=True)
+        if box is not None:
+            inset.set_xlim(box[0])
+            inset.set_ylim(box[1])
+            inset.tick_params(labelsize=7)
+            zeta_grid(inset, upper_only=True, labels=False)
+            ax.indicate_inset_zoom(inset, edgecolor="0.4")
+        _visible(ax)
         return _finish(ax, rf"{r.label}: poles over $U_0$ = {r.U[0]:g} to {r.U[-1]:g} m/s")
+
+
+def branch_identity_ok(r, j, hide_wake):
+    """Whether branch ``j`` of ``r`` is drawn (not a hidden wake branch)."""
+    from .stability import branch_identity
+
+    return not (hide_wake and branch_identity(r, j) == "wake")
 
 
 def plot_tuning(result, ax=None):
@@ -287,6 +422,8 @@ def plot_tuning(result, ax=None):
                 Line2D([], [], color="k", ls="--", label=r"ultimate gain $K_u$"),
                 Line2D([], [], color="k", ls=":", lw=1.2, label="Table 1 gain"),
             ],
+            loc="upper left",
+            bbox_to_anchor=(1.02, 1.0),
             fontsize="small",
         )
     return ax
@@ -335,7 +472,7 @@ def plot_gust_step(results, axes=None, outputs=("L", "M", "GF")):
         axes[0].set_title(
             rf"Sharp-edged gust $w_g$ = {results[0].w0:g} m/s at $U_0$ = {results[0].U:g} m/s"
         )
-        axes[0].legend(fontsize="small", ncol=2)
+        legend_outside(axes[0])
     return axes
 
 
@@ -410,7 +547,7 @@ def plot_tradeoff(tm, axes=None):
             mew=1.5,
             label="Table 1 gain (k = 1)",
         )
-        ax.legend(fontsize="small")
+        legend_outside(ax, side="below")
     ax.figure.colorbar(sc, ax=ax, label="gain multiplier $k$ [-]")
     ax.axvline(1.0, color="k", lw=0.6)
     ax.set_xlabel(r"flutter margin $U_{flutter}/U_{op}$ [-]")
@@ -428,7 +565,7 @@ def plot_tradeoff(tm, axes=None):
     ax2.axvline(1.0, color="0.4", lw=0.8, ls=":", label="Table 1 gain ($k = 1$)")
     ax2.set_xlabel("gain multiplier $k$ [-] (1 = Table 1)")
     ax2.set_ylabel(r"stable interval ends $U_0$ [m/s]")
-    ax2.legend(fontsize="small")
+    legend_outside(ax2)
     return np.array([ax, ax2])
 
 
@@ -437,5 +574,5 @@ def _finish(ax, title):
     ax.set_xlabel(LABELS["re_hz"])
     ax.set_ylabel(LABELS["im_hz"])
     ax.set_title(title)
-    _legend(ax, loc="lower left", fontsize="small")
+    legend_outside(ax)
     return ax

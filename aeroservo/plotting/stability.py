@@ -78,8 +78,9 @@ def _marker_step(n):
 def frequency_limits(values, scale="log"):
     """Frequency axis limits [Hz] set by the bulk of the branches, not by a few outliers.
 
-    The top is 1.25 times the largest 97th percentile of a branch (a spike of one branch over
-    a few speeds, like the ``det E = 0`` singularity, is clipped and marked instead); on a
+    The top is 1.25 times the largest 97th percentile of a branch (a real eigenvalue counting
+    as zero; a spike of one branch over a few speeds, like the ``det E = 0`` singularity, is
+    clipped and marked instead); on a
     log axis the bottom is a decade-friendly value below the smallest 3rd percentile.
 
     Parameters
@@ -90,11 +91,10 @@ def frequency_limits(values, scale="log"):
     """
     tops, lows = [], []
     for f in values:
-        f = np.asarray(f, float)
-        f = f[np.isfinite(f) & (f > 0)]
-        if f.size:
+        f = np.nan_to_num(np.asarray(f, float), nan=0.0, posinf=0.0)  # real: no frequency
+        if np.any(f > 0):
             tops.append(np.quantile(f, 0.97))
-            lows.append(np.quantile(f, 0.03))
+            lows.append(np.quantile(f[f > 0], 0.03))
     if not tops:
         return (0.1, 10.0) if scale == "log" else (0.0, 1.0)
     top = 1.25 * max(tops)

@@ -36,6 +36,7 @@ __all__ = [
     "rc_context",
     "new_figure",
     "mark_clipped",
+    "legend_outside",
 ]
 
 #: The Okabe-Ito palette (Okabe & Ito 2008), safe for the common colour-vision deficiencies.
@@ -336,3 +337,36 @@ def mark_clipped(ax, x, y, lo, hi, color="0.3"):
             ax.plot(x[start], np.full(start.sum(), edge), marker, **kw)
             n += int(start.sum())
     return n
+
+
+def legend_outside(ax, handles=None, labels=None, side="right", **kw):
+    """A legend beside ``ax`` (right of it, or below with ``side='below'``), never over data.
+
+    Constrained layout makes room for it.  Extra keywords go to ``Axes.legend``.
+
+    Parameters
+    ----------
+    ax : matplotlib axes.
+    handles, labels : sequences, optional
+        As for ``Axes.legend`` (default the labelled artists of ``ax``).
+    side : {'right', 'below'}
+    """
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+        seen = {}
+        for h, lab in zip(handles, labels):
+            if lab and not lab.startswith("_") and lab not in seen:
+                seen[lab] = h
+        handles, labels = list(seen.values()), list(seen)
+    if side == "below":
+        kw.setdefault("loc", "upper center")
+        kw.setdefault("bbox_to_anchor", (0.5, -0.16))
+        kw.setdefault("frameon", False)
+    else:
+        kw.setdefault("loc", "upper left")
+        kw.setdefault("bbox_to_anchor", (1.02, 1.0))
+        kw.setdefault("borderaxespad", 0.0)
+    kw.setdefault("fontsize", "small")
+    if labels is None:
+        return ax.legend(handles=handles, **kw)
+    return ax.legend(handles, labels, **kw)

@@ -118,18 +118,18 @@ def diagnostics_figures():
 
     dp = reference_model("dp_08")
     resp = modes.loop_response(dp, 60.0)
-    fig = Figure(layout="constrained", figsize=(12, 4.6))
+    fig = Figure(layout="constrained", figsize=(12.5, 5.2))
     gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 1))
     a1 = fig.add_subplot(gs[0, 0])
     axes = [a1, fig.add_subplot(gs[1, 0], sharex=a1), fig.add_subplot(gs[:, 1])]
     resp.plot(axes=axes, ultimate_gain=ultimate_gain(dp, 60.0))
     _save(fig, "loop_bode_nyquist")
 
-    fig = Figure(layout="constrained", figsize=(6.5, 5))
+    fig = Figure(layout="constrained", figsize=(8.5, 5))
     root_locus(reference_model("heave"), 60.0).plot(ax=fig.subplots(), upper_only=True)
     _save(fig, "root_locus")
 
-    fig = Figure(layout="constrained", figsize=(6.5, 5))
+    fig = Figure(layout="constrained", figsize=(8.5, 5))
     speed_locus(reference_model("dp_08")).plot(ax=fig.subplots())
     _save(fig, "speed_locus")
 
