@@ -227,8 +227,8 @@ def test_paper_fig6_panels(controllers):
     fig = Figure(layout="constrained")
     axes = controllers.plot(panels=True, fig=fig)
     assert fig._suptitle.get_text().startswith("Paper Fig. 6")
-    visible = [ax for ax in axes.flat if ax.get_visible()]
-    assert len(visible) == 5  # one panel per controller
+    visible = [ax for ax in axes.flat if ax.get_visible() and ax.axison]
+    assert len(visible) == 5  # one panel per controller (the sixth holds the legend)
     legend = _legend_texts(fig)
     assert any(t.startswith("stable speeds") for t in legend)
     assert any("undeflected flap" in t for t in legend)

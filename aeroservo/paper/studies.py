@@ -22,7 +22,7 @@ import csv
 import io
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -51,8 +51,15 @@ __all__ = [
 CONTROLLERS = ("heave", "aoa_le", "aoa_34", "dp_029", "dp_08")
 #: Default grid of flap-to-torsion frequency ratios ``ω_fl/ω_α`` (91 values, 1 to 10).
 RATIOS = np.linspace(1.0, 10.0, 91)
-#: Default actuator half times [s]: 0 to 0.1 s every ms, plus 0.1, 0.2, 0.5 ms.
-T_HALVES = np.unique(np.r_[np.linspace(0.0, 0.1, 101), 1e-4, 2e-4, 5e-4])
+#: Default actuator half times [s]: 0 to 1 ms every 0.05 ms (the linear part of the lag
+#: axis), then 81 values in geometric progression to 0.1 s (5.9 % apart) and the round
+#: values 2, 5, 10, 20, 50 ms; refined further where a boundary changes between samples.
+T_HALVES = np.unique(
+    np.round(
+        np.r_[np.linspace(0, 1e-3, 21), np.geomspace(1e-3, 0.1, 81), 2e-3, 5e-3, 0.01, 0.02, 0.05],
+        12,
+    )
+)
 #: Speed range of the studies [m/s]: the reference section's crossings all lie below 300.
 U_RANGE = (1.0, 300.0)
 _RATIO_LABEL = "flap-to-torsion frequency ratio  ω_fl/ω_α"
@@ -103,7 +110,62 @@ def _kw(kw):
     return kw
 
 
-def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), **kw):
+#: Rounds of refinement of a study's grid where the stable intervals change between samples.
+REFINE = 2
+
+
+def _rounds(refine, values, default):
+    """Rounds of refinement: ``refine`` if given, else :data:`REFINE` on the default grid."""
+    if refine is not None:
+        if int(refine) != refine or refine < 0:
+            raise ValueError(f"refine={refine!r} must be an integer >= 0")
+        return int(refine)
+    v = np.asarray(values, dtype=float)
+    return REFINE if v.shape == default.shape and np.array_equal(v, default) else 0
+
+
+def _signature(point):
+    """What a boundary change is: the number of stable intervals and the kinds of their ends."""
+    return tuple(
+        (
+            None if iv.lower is None else iv.lower.kind,
+            None if iv.upper is None else iv.upper.kind,
+        )
+        for iv in point.stable_intervals
+    )
+
+
+def _refined(run, values, rounds=REFINE):
+    """``run(values)`` (a :class:`SweepResult` over one parameter), then up to ``rounds``
+    times: midpoints added between neighbouring values where a configuration's stable
+    intervals change in number or in the kind of an end, and run there.
+
+    The midpoint is geometric between two positive values that differ by more than a factor
+    of 2 (the lag axis is logarithmic there), arithmetic otherwise.  Bounded: at most
+    ``rounds`` extra runs, each over at most one new value per interval of the grid.
+    """
+    res = run(np.asarray(values, dtype=float))
+    for _ in range(int(rounds)):
+        have = {p.values[0] for p in res.points}
+        new = set()
+        for cfg in res.configurations:
+            pts = sorted(
+                (p for p in res.points if p.configuration == cfg), key=lambda p: p.values[0]
+            )
+            for a, b in zip(pts, pts[1:]):
+                if _signature(a) != _signature(b):
+                    x, y = a.values[0], b.values[0]
+                    m = math.sqrt(x * y) if x > 0 and y > 2 * x else 0.5 * (x + y)
+                    if m not in have:
+                        new.add(m)
+        if not new:
+            break
+        more = run(np.array(sorted(new)))
+        res = replace(res, points=list(res.points) + list(more.points))
+    return res
+
+
+def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), refine=None, **kw):
     """Study 1: undeflected elastic flap against ``ω_fl/ω_α`` (paper Fig. 5).
 
     Parameters
@@ -113,6 +175,9 @@ def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), **kw):
     variants : sequence of str
         Keys of :data:`VARIANTS`: ``'flap'`` (full model), ``'quasi_steady'``, ``'jones'``,
         ``'no_acceleration'``.
+    refine : int, optional
+        Rounds of refinement where the stable intervals change between ratios (0: none;
+        default :data:`REFINE` on the default grid, none on a grid given).
     **kw
         Passed to :func:`aeroservo.analysis.sweeps.sweep` (``n``, ``xtol``, ``n_jobs``, ``client``,
         ``quiet``, ...).
@@ -128,19 +193,25 @@ def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), **kw):
     kw = _kw(kw)
     models = {v: _builder("flap", **VARIANTS[v]) for v in variants}
     rigid = rigid_flutter_speed(kw["U_range"], kw.get("n", 100), kw.get("xtol", 1e-4))
-    return sweep(
-        models,
-        {"omega_ratio": ratios},
-        reference={"omega_ratio": 5.0},
-        lines={"rigid airfoil": rigid},
-        labels=VARIANT_LABELS,
-        title="Paper Fig. 5: undeflected elastic flap, stability limit and model variants",
-        units={"omega_ratio": _RATIO_LABEL},
-        **kw,
+    return _refined(
+        lambda v: sweep(
+            models,
+            {"omega_ratio": v},
+            reference={"omega_ratio": 5.0},
+            lines={"rigid airfoil": rigid},
+            labels=VARIANT_LABELS,
+            title="Paper Fig. 5: undeflected elastic flap, stability limit and model variants",
+            units={"omega_ratio": _RATIO_LABEL},
+            **kw,
+        ),
+        ratios,
+        _rounds(refine, ratios, RATIOS),
     )
 
 
-def controllers(ratios=RATIOS, configurations=CONTROLLERS + ("flap",), gain_scale=1.0, **kw):
+def controllers(
+    ratios=RATIOS, configurations=CONTROLLERS + ("flap",), gain_scale=1.0, refine=None, **kw
+):
     """Study 2: the controllers at zero lag against ``ω_fl/ω_α`` (paper Fig. 6).
 
     Parameters
@@ -151,6 +222,9 @@ def controllers(ratios=RATIOS, configurations=CONTROLLERS + ("flap",), gain_scal
         controllers and the undeflected flap).
     gain_scale : float
         Multiplies every controller gain (1 = Table 1, 0 = no control).
+    refine : int, optional
+        Rounds of refinement where the stable intervals change between ratios (0: none;
+        default :data:`REFINE` on the default grid, none on a grid given).
     **kw
         Passed to :func:`aeroservo.analysis.sweeps.sweep`.
     """
@@ -166,19 +240,23 @@ def controllers(ratios=RATIOS, configurations=CONTROLLERS + ("flap",), gain_scal
     title = "Paper Fig. 6: stable speeds of the controlled flap, no control lag"
     if gain_scale != 1.0:
         title += f", gains × {gain_scale:g}"
-    return sweep(
-        models,
-        {"omega_ratio": ratios},
-        reference={"omega_ratio": 5.0},
-        lines={"rigid airfoil": rigid},
-        labels={c: LABELS[c] for c in configurations},
-        title=title,
-        units={"omega_ratio": _RATIO_LABEL},
-        **kw,
+    return _refined(
+        lambda v: sweep(
+            models,
+            {"omega_ratio": v},
+            reference={"omega_ratio": 5.0},
+            lines={"rigid airfoil": rigid},
+            labels={c: LABELS[c] for c in configurations},
+            title=title,
+            units={"omega_ratio": _RATIO_LABEL},
+            **kw,
+        ),
+        ratios,
+        _rounds(refine, ratios, RATIOS),
     )
 
 
-def control_lag(t_halves=T_HALVES, configurations=CONTROLLERS, omega_ratio=5.0, **kw):
+def control_lag(t_halves=T_HALVES, configurations=CONTROLLERS, omega_ratio=5.0, refine=None, **kw):
     """Study 3: the controllers against the actuator half time ``t½`` [s] (paper Fig. 7).
 
     ``t½ = 0`` is the exact zero-lag loop; the undeflected flap's and the rigid airfoil's
@@ -192,6 +270,9 @@ def control_lag(t_halves=T_HALVES, configurations=CONTROLLERS, omega_ratio=5.0, 
         Controller configurations of :data:`aeroservo.paper.reference.CONFIGURATIONS`.
     omega_ratio : float
         Flap-to-torsion frequency ratio ``ω_fl/ω_α``.
+    refine : int, optional
+        Rounds of refinement where the stable intervals change between half times (0: none;
+        default :data:`REFINE` on the default grid, none on a grid given).
     **kw
         Passed to :func:`aeroservo.analysis.sweeps.sweep`.
 
@@ -215,15 +296,23 @@ def control_lag(t_halves=T_HALVES, configurations=CONTROLLERS, omega_ratio=5.0, 
     fl = analyse([reference_model("flap", omega_ratio=omega_ratio)], kw["U_range"], n, xtol=xtol)[
         0
     ][0][0].hi
-    return sweep(
-        models,
-        {"t_half": t},
-        reference={"t_half": 0.0},
-        lines={"undeflected flap": fl, "rigid airfoil": rigid},
-        labels={c: LABELS[c] for c in configurations},
-        title=rf"Paper Fig. 7: stable speeds against the control lag ($\omega_{{fl}}/\omega_\alpha$ = {omega_ratio:g})",
-        units={"t_half": "actuator half time  t½ [s]"},
-        **kw,
+    title = (
+        r"Paper Fig. 7: stable speeds against the control lag "
+        rf"($\omega_{{fl}}/\omega_\alpha$ = {omega_ratio:g})"
+    )
+    return _refined(
+        lambda v: sweep(
+            models,
+            {"t_half": v},
+            reference={"t_half": 0.0},
+            lines={"undeflected flap": fl, "rigid airfoil": rigid},
+            labels={c: LABELS[c] for c in configurations},
+            title=title,
+            units={"t_half": "actuator half time  t½ [s]"},
+            **kw,
+        ),
+        t,
+        _rounds(refine, t, T_HALVES),
     )
 
 
@@ -460,7 +549,7 @@ def run_study(name, out, n_values=None, **kw):
         if int(n_values) != n_values or n_values < 2:
             raise ValueError(f"n_values={n_values!r} must be an integer >= 2")
         if name == "control_lag":
-            kw["t_halves"] = np.linspace(0.0, 0.1, int(n_values))
+            kw["t_halves"] = np.r_[0.0, np.geomspace(1e-4, 0.1, int(n_values) - 1)]
         else:
             kw["ratios"] = np.linspace(1.0, 10.0, int(n_values))
     res = STUDIES[name](**kw)
@@ -471,11 +560,11 @@ def run_study(name, out, n_values=None, **kw):
         res.to_csv(os.path.join(out, f"{name}.csv"))
         res.sweep.to_csv(os.path.join(out, f"{name}_sweep.csv"))
     elif name == "flap_stiffness":
-        fig.set_size_inches(8.0, 5.0)
+        fig.set_size_inches(8.5, 6.8)
         res.plot(ax=fig.subplots())
         res.to_csv(os.path.join(out, f"{name}.csv"))
     else:
         res.plot(panels=True, fig=fig, scale=1000.0 if name == "control_lag" else None)
         res.to_csv(os.path.join(out, f"{name}.csv"))
-    fig.savefig(os.path.join(out, f"{name}.png"), dpi=110)
+    fig.savefig(os.path.join(out, f"{name}.png"), dpi=150)
     return res

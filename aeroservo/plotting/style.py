@@ -37,7 +37,21 @@ __all__ = [
     "new_figure",
     "mark_clipped",
     "legend_outside",
+    "DESIGN_SPEED",
+    "INCOMPRESSIBLE_LIMIT",
+    "mark_context",
+    "context_handles",
 ]
+
+#: The reference section's design point [m/s] (the speed of the loop and gust analyses).
+DESIGN_SPEED = 60.0
+
+#: Flow speed of Mach 0.3 in the standard sea-level atmosphere (a = 340.3 m/s) [m/s]:
+#: above it the incompressible aerodynamics of the model lose accuracy.
+INCOMPRESSIBLE_LIMIT = 0.3 * 340.3
+
+_DESIGN = dict(color="0.65", lw=1.8, ls="-", alpha=0.7, zorder=1)
+_COMPRESSIBLE = dict(facecolor="none", edgecolor="0.87", hatch="///", lw=0, zorder=0)
 
 #: The Okabe-Ito palette (Okabe & Ito 2008), safe for the common colour-vision deficiencies.
 OKABE_ITO = {
@@ -61,10 +75,10 @@ CONFIG_COLOURS = {
     "aoa_34": OKABE_ITO["bluish green"],
     "dp_029": OKABE_ITO["vermillion"],
     "dp_08": OKABE_ITO["reddish purple"],
-    # model variants of paper Fig. 5 (the full model is "flap")
-    "quasi_steady": OKABE_ITO["vermillion"],
+    # model variants of paper Fig. 5 (the full model is "flap"): colours no controller uses
+    "quasi_steady": "#8C510A",
     "jones": OKABE_ITO["blue"],
-    "no_acceleration": OKABE_ITO["bluish green"],
+    "no_acceleration": "#5E3C99",
 }
 
 #: Line styles of the configurations: controllers solid, references and variants distinct.
@@ -370,3 +384,39 @@ def legend_outside(ax, handles=None, labels=None, side="right", **kw):
     if labels is None:
         return ax.legend(handles=handles, **kw)
     return ax.legend(handles, labels, **kw)
+
+
+def mark_context(ax, axis="y", top=None):
+    """The model's physical context on a speed axis: the design point (a line at
+    :data:`DESIGN_SPEED`) and the speeds above Mach 0.3 (:data:`INCOMPRESSIBLE_LIMIT`,
+    hatched), where compressibility, which the model neglects, matters.
+
+    Parameters
+    ----------
+    ax : matplotlib axes.
+    axis : {'y', 'x'}
+        The axis that carries the flow speed.
+    top : float, optional
+        End of the hatched band (default far beyond the axis).
+    """
+    top = 1e4 if top is None else top
+    if axis == "y":
+        ax.axhline(DESIGN_SPEED, **_DESIGN)
+        ax.axhspan(INCOMPRESSIBLE_LIMIT, top, **_COMPRESSIBLE)
+    else:
+        ax.axvline(DESIGN_SPEED, **_DESIGN)
+        ax.axvspan(INCOMPRESSIBLE_LIMIT, top, **_COMPRESSIBLE)
+
+
+def context_handles():
+    """Legend entries of :func:`mark_context`."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    return [
+        Line2D([], [], label=f"design point {DESIGN_SPEED:g} m/s", **_DESIGN),
+        Patch(
+            label=f"above Mach 0.3 ({INCOMPRESSIBLE_LIMIT:.0f} m/s): compressibility neglected",
+            **dict(_COMPRESSIBLE, edgecolor="0.6"),
+        ),
+    ]

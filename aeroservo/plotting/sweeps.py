@@ -20,6 +20,9 @@ from .style import (
     LABELS,
     config_label,
     config_style,
+    context_handles,
+    legend_outside,
+    mark_context,
     rc_context,
 )
 
@@ -35,6 +38,8 @@ __all__ = [
 CONFIG_STYLES = {name: config_style(name) for name in CONFIG_COLOURS}
 
 _NEVER = dict(marker="x", ls="none", ms=6, mew=1.6)
+_SAMPLE = dict(marker="o", ms=2.4, mew=0)
+_SAMPLE_LABEL = "dots: the sampled values (lines join samples)"
 _NEVER_LABEL = "no stable speed at this value"
 _SWEEP_END = "stable to the end of the sweep"
 
@@ -136,15 +141,22 @@ def _boundary(ax, x, y, kinds, colour, used, zorder=3):
         if kind == "start":
             continue  # stable from the lowest speed: no boundary to draw
         if kind == "end":
-            ax.plot(xs, ys, color=colour, lw=0.8, ls=(0, (1, 2)), zorder=zorder)
+            ax.plot(xs, ys, color=colour, lw=0.8, ls=(0, (1, 2)), zorder=zorder, **_SAMPLE)
             used.add("end")
             continue
         st = BOUNDARY_STYLES.get(kind, BOUNDARY_STYLES["flutter"])
         if len(xs) == 1:
             ax.plot(xs, ys, marker="_", ms=8, mew=st["lw"], color=colour, zorder=zorder)
         else:
-            ax.plot(xs, ys, color=colour, zorder=zorder, **st)
+            ax.plot(xs, ys, color=_dark(colour), zorder=zorder, **st, **_SAMPLE)
         used.add(kind)
+
+
+def _dark(colour, f=0.75):
+    """``colour`` darkened (boundary lines and sample dots stand out from their fill)."""
+    from matplotlib.colors import to_rgb
+
+    return tuple(f * c for c in to_rgb(colour))
 
 
 def _isolated(mask):
@@ -164,6 +176,19 @@ def _regions(ax, x, pts, colour, U_min, U_max, used, alpha=0.55):
         iso = _isolated(ok)
         if iso.any():  # a stable value with unstable neighbours: a bar, not a sliver
             ax.vlines(x[iso], lo[r, iso], hi[r, iso], color=colour, lw=4, alpha=alpha, zorder=2)
+            used.add("single")
+        thin = ok & (hi[r] - lo[r] < 0.012 * U_max)
+        if thin.sum() > 1:  # a band thinner than a line: drawn at a visible thickness
+            ax.plot(
+                np.where(thin, x, np.nan),
+                np.where(thin, 0.5 * (lo[r] + hi[r]), np.nan),
+                color=colour,
+                lw=5,
+                alpha=alpha,
+                solid_capstyle="butt",
+                zorder=2,
+            )
+            used.add("thin")
         _boundary(ax, x, hi[r], khi[r], colour, used)
         _boundary(ax, x, lo[r], klo[r], colour, used)
     never = np.array([not p.stable_intervals for p in pts])
@@ -192,8 +217,23 @@ def _lag_axis(ax, parameter, scale):
         ax.set_xticks(
             [0, 0.5, 1, 2, 5, 10, 20, 50, 100], ["0", "0.5", "1", "2", "5", "10", "20", "50", "100"]
         )
+        ax.axvline(1.0, **_BREAK)
+        ax.annotate(
+            "lin | log",
+            (1.0, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, -2),
+            textcoords="offset points",
+            ha="center",
+            va="top",
+            fontsize=7,
+            color="0.35",
+        )
         return True
     return False
+
+
+_BREAK = dict(color="0.35", lw=0.8, ls=(0, (1, 1)), zorder=1)
 
 
 def _legend_handles(used, refs):
@@ -213,7 +253,17 @@ def _legend_handles(used, refs):
         h.append(Line2D([], [], color="0.2", lw=0.8, ls=(0, (1, 2)), label=_SWEEP_END))
     if "never" in used:
         h.append(Line2D([], [], color="0.2", label=_NEVER_LABEL, **_NEVER))
+    if "single" in used:
+        h.append(Line2D([], [], color="0.55", lw=4, label="bar: stable at one sampled value only"))
+    if "thin" in used:
+        h.append(
+            Line2D([], [], color="0.55", lw=5, alpha=0.55, label="thick line: a band under 2 m/s")
+        )
+    h.append(Line2D([], [], color="0.3", ls="none", label=_SAMPLE_LABEL, **_SAMPLE))
+    if "break" in used:
+        h.append(Line2D([], [], label="lag axis linear below 1 ms, logarithmic above", **_BREAK))
     h.extend(refs)
+    h.extend(context_handles())
     return h
 
 
@@ -262,7 +312,7 @@ def plot_stable_regions(
         n = len(cfgs)
         ncols = ncols or min(n, 3)
         nrows = int(np.ceil(n / ncols))
-        size = (3.9 * ncols + 0.4, 2.9 * nrows + 1.8)
+        size = (3.9 * ncols + 0.4, 2.9 * nrows + (0.6 if nrows * ncols > n else 1.8))
         if fig is None:
             fig = plt.figure(figsize=size, layout="constrained")
         else:
@@ -278,9 +328,14 @@ def plot_stable_regions(
             if reference_configuration in all_cfgs
             else []
         )
+        holder = None
         for i, ax in enumerate(axes.flat):
             if i >= n:
-                ax.set_visible(False)
+                if holder is None:
+                    holder = ax
+                    ax.set_axis_off()
+                else:
+                    ax.set_visible(False)
                 continue
             cfg = cfgs[i]
             pts = _points(result, cfg, ipar)
@@ -334,8 +389,11 @@ def plot_stable_regions(
             ref = result.reference.get(par)
             if ref is not None:
                 ax.axvline(ref * sc, color="0.45", lw=0.9, ls=(0, (2, 3)), zorder=1)
+            mark_context(ax, "y", ytop)
             ax.set_ylim(0, ytop)
-            if not _lag_axis(ax, par, scale):
+            if _lag_axis(ax, par, scale):
+                used.add("break")
+            else:
                 ax.set_xlim(x.min(), x.max())
             ax.grid(alpha=0.3)
         if ref_pts:
@@ -383,9 +441,15 @@ def plot_stable_regions(
             above.xaxis.set_tick_params(labelbottom=True)
             above.set_xlabel(axis_label(result, par, scale))
         handles = _legend_handles(used, refs)
-        fig.legend(
-            handles=handles, loc="outside lower center", ncol=min(3, len(handles)), frameon=False
-        )
+        if holder is not None:  # the empty panel holds the legend
+            holder.legend(handles=handles, loc="center", frameon=False, fontsize="small")
+        else:
+            fig.legend(
+                handles=handles,
+                loc="outside lower center",
+                ncol=min(3, len(handles)),
+                frameon=False,
+            )
         fig.suptitle(title if title is not None else result.title, fontsize="large")
         fig._aeroservo_legend_handles = handles
     return axes
@@ -511,9 +575,9 @@ def plot_sweep(
                     [bool(p.stable_intervals) and p.stable_intervals[0].upper is None for p in pts]
                 )
                 hi = np.where(top, result.U_range[1], hi)
-                ax.plot(x, hi, label=label, lw=1.8, **st)
+                ax.plot(x, hi, label=label, lw=1.8, **st, **_SAMPLE)
                 if np.isfinite(lo).any():
-                    ax.plot(x, lo, lw=1.0, **st)
+                    ax.plot(x, lo, lw=1.0, **st, **_SAMPLE)
                     marked.add("lower")
                     if bands:
                         ok = np.isfinite(lo) & np.isfinite(hi)
@@ -525,9 +589,9 @@ def plot_sweep(
                                 [xv, xv],
                                 [iv.lo, iv.hi],
                                 color=st["color"],
-                                alpha=0.6,
-                                lw=3,
-                                solid_capstyle="butt",
+                                lw=1.2,
+                                marker="_",
+                                ms=6,
                             )
                             marked.add("second")
                 never = np.array([not p.stable_intervals for p in pts])
@@ -581,7 +645,15 @@ def plot_sweep(
             )
         if "second" in marked:
             extra.append(
-                Line2D([], [], color="0.3", lw=3, alpha=0.6, label="a further stable interval")
+                Line2D(
+                    [],
+                    [],
+                    color="0.3",
+                    lw=1.2,
+                    marker="_",
+                    ms=6,
+                    label="a further stable interval (one bar per sampled value)",
+                )
             )
         if "never" in marked:
             extra.append(Line2D([], [], color="0.3", label=_NEVER_LABEL, **_NEVER))
@@ -608,10 +680,14 @@ def plot_sweep(
         ax.set_ylabel(rf"{what} $U_0$ [m/s]")
         ax.set_ylim(0, _top(result, cfgs, ipar, result.lines.values()))
         ax.set_title(title if title is not None else result.title)
+        if quantity == "limit":
+            mark_context(ax, "y")
         if legend:
             h, _ = ax.get_legend_handles_labels()
-            h = h + extra  # where it hides the least; two columns only for many entries
-            ax.legend(handles=h, loc="best", ncol=2 if len(h) > 3 else 1)
+            h = h + extra + [Line2D([], [], color="0.3", ls="none", label=_SAMPLE_LABEL, **_SAMPLE)]
+            if quantity == "limit":
+                h += context_handles()
+            legend_outside(ax, handles=h, side="below", ncol=2)
         ax.grid(alpha=0.3)
     return ax
 
