@@ -12,6 +12,7 @@ from .style import OKABE_ITO, rc_context, readable
 __all__ = [
     "plot_cross_validation",
     "plot_cross_validation_study",
+    "branches",
     "plot_convergence",
     "plot_marching",
     "plot_step_responses",
@@ -34,12 +35,52 @@ def _axes(ax):
     return ax
 
 
+def branches(values, points, rel=0.12):
+    """Points ``(value, [y, ...])`` joined into branches across the values.
+
+    A point continues the branch whose last point (at the previous value) is nearest within
+    ``rel`` of the plotted range; otherwise it starts a new branch, so separate boundaries
+    are never joined by a line.  Returns a list of ``(x, y)`` arrays.
+
+    Parameters
+    ----------
+    values : sequence of float
+    points : sequence of sequences of float
+        The ``y`` of every boundary at each value.
+    rel : float
+        Largest jump, as a fraction of the range of ``y``, that a branch makes between values.
+    """
+    ys = [float(y) for p in points for y in p]
+    if not ys:
+        return []
+    tol = rel * max(max(ys) - min(ys), 1e-12)
+    open_, done = [], []
+    for x, pts in zip(values, points):
+        nxt = []
+        free = list(open_)
+        for y in sorted(float(v) for v in pts):
+            best = min(free, key=lambda b: abs(b[1][-1] - y), default=None)
+            if best is not None and abs(best[1][-1] - y) <= tol:
+                free.remove(best)
+                best[0].append(x)
+                best[1].append(y)
+                nxt.append(best)
+            else:
+                nxt.append(([x], [y]))
+        done += free
+        open_ = nxt
+    done += open_
+    return [(np.array(a), np.array(b)) for a, b in done]
+
+
 def plot_cross_validation(curves, ax=None, exact=True, colour=None):
     """Flutter boundaries against the frequency ratio: state space (lines) and Theodorsen.
 
-    State-space onsets and band ends are lines (style by lag set), Theodorsen's method with
-    the same lag terms open circles, with exact ``C(k)`` black dots; published values
-    (where attached) crosses.
+    State-space onsets are lines (style by lag set) with a dot at each computed ratio, broken
+    where the onset moves to another boundary; Theodorsen's method with the same lag terms
+    open circles; the Theodorsen-Garrick curves (exact ``C(k)``) thin black lines through
+    black dots, each boundary its own curve (:func:`branches`); published values (where
+    attached) crosses.
 
     Parameters
     ----------
@@ -57,9 +98,17 @@ def plot_cross_validation(curves, ax=None, exact=True, colour=None):
         v = [x for x, p in zip(c.values, c.points) if p.ss_onset is not None]
         u = [p.ss_onset for p in c.points if p.ss_onset is not None]
         short = c.label.split(", ", 1)[1] if ", " in c.label else c.label
-        ax.plot(
-            v, u, _LS.get(ind, "-"), color=col, lw=1.2, label=readable(f"{short} (state space)")
-        )
+        for k, (bx, by) in enumerate(branches(v, [[y] for y in u])):
+            ax.plot(
+                bx,
+                by,
+                _LS.get(ind, "-"),
+                color=col,
+                lw=1.2,
+                marker=".",
+                ms=4,
+                label=readable(f"{short} (state space)") if k == 0 else None,
+            )
         vo = [x for x, p in zip(c.values, c.points) for q in p.ss if q[0] != p.ss_onset]
         uo = [q[0] for p in c.points for q in p.ss if q[0] != p.ss_onset]
         if vo:
@@ -83,11 +132,19 @@ def plot_cross_validation(curves, ax=None, exact=True, colour=None):
             label="Theodorsen, same lags" if i == 0 else None,
         )
         if exact:
-            ve = [x for x, p in zip(c.values, c.points) for _ in p.exact]
-            ue = [q[0] for p in c.points for q in p.exact]
-            ax.plot(
-                ve, ue, ".", color="k", ms=4, label="Theodorsen, exact C(k)" if i == 0 else None
-            )
+            ue = [[q[0] for q in p.exact] for p in c.points]
+            for k, (bx, by) in enumerate(branches(c.values, ue)):
+                ax.plot(
+                    bx,
+                    by,
+                    "-",
+                    color="k",
+                    lw=0.7,
+                    marker=".",
+                    ms=4,
+                    zorder=4,
+                    label="Theodorsen-Garrick, exact C(k)" if i == 0 and k == 0 else None,
+                )
         vp = [x for x, p in zip(c.values, c.points) if p.published is not None]
         up = [p.published for p in c.points if p.published is not None]
         if vp:
@@ -100,8 +157,13 @@ def plot_cross_validation(curves, ax=None, exact=True, colour=None):
     ax.set_xlabel(sym)
     ax.set_ylabel(r"flutter speed $U/(b\omega_\alpha)$ [-]")
     ax.grid(alpha=0.3)
+    from matplotlib.lines import Line2D
+
     handles, labels = ax.get_legend_handles_labels()
     uniq = dict(zip(labels, handles))
+    for lab, mk in (("other boundaries (state space)", "+"), ("Theodorsen, same lags", "o")):
+        if lab in uniq:  # one entry for every parameter set: a neutral colour
+            uniq[lab] = Line2D([], [], ls="none", marker=mk, mfc="none", color="0.35", ms=6)
     ax.legend(
         uniq.values(),
         uniq.keys(),

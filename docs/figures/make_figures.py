@@ -36,10 +36,13 @@ from aeroservo.paper.reference import (  # noqa: E402
 )
 from aeroservo.paper.studies import run_study  # noqa: E402
 from aeroservo.paper.theodorsen import theodorsen_function  # noqa: E402
-from aeroservo.paper.validation import convergence_study  # noqa: E402
+from aeroservo.paper.validation import convergence_study, cross_validation  # noqa: E402
 from aeroservo.plotting import diagnostics, stability  # noqa: E402
 from aeroservo.plotting.loci import plot_gust_step  # noqa: E402
-from aeroservo.plotting.validation import plot_convergence  # noqa: E402
+from aeroservo.plotting.validation import (  # noqa: E402
+    plot_convergence,
+    plot_cross_validation_study,
+)
 
 STUDIES = {
     "flap_stiffness": "study1_flap_stiffness",
@@ -60,6 +63,17 @@ def studies(quick=False):
             run_study(name, tmp, n_values=10 if quick else None, quiet=True)
             shutil.copy(os.path.join(tmp, f"{name}.png"), os.path.join(HERE, f"{out}.png"))
             print("wrote", out)
+
+
+def validation_figures(quick=False):
+    """Paper Figs 1 and 4 at full resolution (every 0.1 of the ratio) with the
+    Theodorsen-Garrick curves."""
+    study = cross_validation(quick=quick)
+    for n, name in ((2, "paper_fig1_two_dof"), (3, "paper_fig4_three_dof")):
+        part = type(study)([c for c in study.curves if c.study == n], study.seconds)
+        fig = Figure(layout="constrained", figsize=(7.5, 7.2))
+        plot_cross_validation_study(part, axes=[fig.subplots()])
+        _save(fig, name)
 
 
 def diagnostics_figures():
@@ -148,4 +162,5 @@ def diagnostics_figures():
 
 if __name__ == "__main__":
     studies(quick="--quick" in sys.argv)
+    validation_figures(quick="--quick" in sys.argv)
     diagnostics_figures()
