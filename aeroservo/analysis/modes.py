@@ -330,7 +330,8 @@ def loop_response(model, U, f_range=(0.1, 500.0), n=2000, loop=0):
     f_range : (float, float)
         Frequency range [Hz].
     n : int
-        Number of frequencies (log grid).
+        Number of frequencies of the log grid; 81 more are added across the half-power band
+        of each lightly damped pole (``ζ < 0.2``) in the range, so resonances are resolved.
     loop : Loop, str or int
         Which of ``model.loops`` (default the first).
     """
@@ -338,6 +339,13 @@ def loop_response(model, U, f_range=(0.1, 500.0), n=2000, loop=0):
 
     G = model.open_loop(check_speed(U), loop)
     f = np.logspace(math.log10(f_range[0]), math.log10(f_range[1]), int(n))
+    extra = []
+    for p in np.asarray(G.poles()):
+        fn, zeta = abs(p) / (2 * math.pi), -p.real / max(abs(p), 1e-300)
+        if 0 <= zeta < 0.2 and p.imag > 0 and f_range[0] < fn < f_range[1]:
+            extra.append(fn * (1 + max(zeta, 1e-4) * np.linspace(-10, 10, 81)))
+    if extra:
+        f = np.unique(np.clip(np.concatenate([f, *extra]), f_range[0], f_range[1]))
     resp = np.asarray(G(1j * 2 * math.pi * f)).reshape(-1)
     gm, pm, wcg, wcp = ct.margin(G)
 
