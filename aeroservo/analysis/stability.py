@@ -31,9 +31,13 @@ evaluation and the closed-form derivative), ``divergence_speed()`` and
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, fields
+
 import numpy as np
 
 from .._checks import as_speeds, check_speed_range
+from .._io import to_jsonable
 from .._linalg import equilibrated_cond
 from ..errors import UnresolvedCrossingWarning
 from ..model.descriptor import Model
@@ -42,9 +46,9 @@ from .continuation import (
     DEFAULT_N,
     NEUTRAL_TOL,
     XTOL_REL,
+    ContinuationResult,
     Crossing,
     Problem,
-    StabilityResult,
     StableInterval,
     check_grid_size,
     continuation_many,
@@ -64,7 +68,152 @@ __all__ = [
     "DEFAULT_N",
     "XTOL_REL",
     "NEUTRAL_TOL",
+    "uncoupled_frequencies",
 ]
+
+
+@dataclass
+class StabilityResult(ContinuationResult):
+    """Outcome of :func:`stability`: a continuation over the flow speed ``U0`` [m/s].
+
+    The attributes of :class:`~aeroservo.analysis.continuation.ContinuationResult`
+    (:attr:`value_range` is also :attr:`U_range`), the branches named by the uncoupled
+    structural mode each continues (:func:`uncoupled_frequencies`), and:
+
+    Attributes
+    ----------
+    divergence_static, reversal : float or None
+        Static divergence (rigid section) and control reversal speeds from the closed
+        forms of docs/theory.md §5 [m/s] (of models that have them).
+    """
+
+    divergence_static: float | None = None
+    reversal: float | None = None
+
+    @property
+    def U_range(self) -> tuple:
+        """The range of speeds asked for [m/s] (:attr:`value_range`)."""
+        return self.value_range
+
+    @property
+    def flutter_speed(self) -> float | None:
+        """The lowest flutter onset speed [m/s], or ``None``."""
+        c = self.flutter
+        return None if c is None else c.value
+
+    @property
+    def divergence_speed(self) -> float | None:
+        """The lowest divergence onset speed [m/s], or ``None``."""
+        c = self.divergence
+        return None if c is None else c.value
+
+    @property
+    def critical_speed(self) -> float | None:
+        """Upper end of the stable interval that starts at the lowest speed [m/s].
+
+        ``None`` if unstable at the lowest speed, or stable over the whole range.
+        """
+        return self.critical_value
+
+    def to_dict(self) -> dict:
+        """JSON data with the units in the keys (``U_m_s``, ``frequency_Hz``, ...)."""
+        d = super().to_dict()
+        d.update(
+            to_jsonable(
+                {
+                    "flutter_speed_m_s": self.flutter_speed,
+                    "divergence_speed_m_s": self.divergence_speed,
+                    "divergence_static_m_s": self.divergence_static,
+                    "reversal_m_s": self.reversal,
+                }
+            )
+        )
+        return d
+
+    def summary(self) -> str:
+        lines = self._summary_lines()
+        if self.divergence_static is not None:
+            lines.append(f"  static divergence (rigid section) {self.divergence_static:.4f} m/s")
+        if self.reversal is not None:
+            lines.append(f"  control reversal {self.reversal:.4f} m/s")
+        return "\n".join(lines)
+
+    @classmethod
+    def of(cls, result, **extra):
+        """The speed result of a continuation ``result`` over ``U`` (its data shared).
+
+        Parameters
+        ----------
+        result : ContinuationResult
+        **extra
+            :attr:`divergence_static`, :attr:`reversal`.
+        """
+        base = {f.name: getattr(result, f.name) for f in fields(ContinuationResult)}
+        return cls(**base, **extra)
+
+
+def uncoupled_frequencies(model, U) -> np.ndarray:
+    """``ω_i = √(K_ii/M_ii)`` [rad/s] of each structural coordinate alone (the others
+    held), from the descriptor at speed ``U``: ``M`` the velocity rows' ``E`` block and
+    ``-K`` the block of ``A`` coupling them to the displacements (docs/theory.md §5);
+    NaN where ``K_ii/M_ii`` is not positive.
+
+    Parameters
+    ----------
+    model : Model
+        Any object with the interface of the module notes.
+    U : float
+        Flow speed [m/s] (the aerodynamic terms at it are included; low speeds are best).
+    """
+    nq = len(model.dof_names)
+    E, A = model.descriptor(np.array([float(U)]))[:2]
+    M = np.diag(E[0, :nq, :nq])
+    K = -np.diag(A[0, :nq, nq : 2 * nq])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w2 = K / M
+    return np.where(np.isfinite(w2) & (w2 > 0), np.sqrt(np.abs(w2)), np.nan)
+
+
+#: A branch continues an uncoupled mode when its ``|λ|`` at the lowest speed is within
+#: this factor of the mode's frequency (else it is named by its dominant group there).
+MATCH_FACTOR = 2.0
+
+
+def _cheapest_first(cost):
+    """A one-to-one assignment of rows to columns, the cheapest finite pairs first."""
+    used_r, used_c, out = set(), set(), []
+    for k in np.argsort(cost, axis=None, kind="stable"):
+        i, j = divmod(int(k), cost.shape[1])
+        if np.isfinite(cost[i, j]) and i not in used_r and j not in used_c:
+            used_r.add(i)
+            used_c.add(j)
+            out.append((i, j))
+    return out
+
+
+def _branch_names(model, res) -> list:
+    """The identity of each branch at the lowest speed (docs/theory.md §5.4): the
+    uncoupled structural mode it continues (one-to-one by frequency, the dominant group
+    there breaking ties), its conjugate's name, or its dominant group there."""
+    nq = len(model.dof_names)
+    groups = list(model.state_groups)[nq : 2 * nq]
+    names = [str(m) for m in res.modes[0]]
+    lam0 = res.eigenvalues[0]
+    omega = uncoupled_frequencies(model, res.values[0])
+    upper = np.nonzero(lam0.imag > 1e-9 * (np.abs(lam0) + 1))[0]
+    dofs = np.nonzero(np.isfinite(omega))[0]
+    if upper.size and dofs.size:
+        with np.errstate(divide="ignore"):
+            dist = np.abs(np.log(np.abs(lam0[upper])[None, :] / omega[dofs, None]))
+        other = np.array([[names[j] != groups[i] for j in upper] for i in dofs])
+        cost = np.where(np.isfinite(dist), dist + 0.5 * other, np.inf)
+        for i, j in _cheapest_first(cost):
+            if dist[i, j] <= math.log(MATCH_FACTOR):
+                names[upper[j]] = groups[dofs[i]]
+    for j in np.nonzero(lam0.imag < -1e-9 * (np.abs(lam0) + 1))[0]:
+        partner = int(np.argmin(np.abs(lam0 - lam0[j].conjugate())))
+        names[j] = names[partner]
+    return names
 
 
 def _pencil(model):
@@ -137,8 +286,19 @@ def _well_conditioned_E(pencil):
 ROUNDING_MARGIN = 1.0
 
 
-def _check_resolvable(model, U_min, lowest):
-    """Refuse a lowest speed where the sign of ``Re λ`` is below rounding.
+def _unresolved(lowest):
+    """Index of the eigenvalue whose ``Re λ`` is the smallest of those below rounding
+    (``lowest``: eigenvalues and their rounding at one speed), or None."""
+    lam, noise = lowest
+    noise = ROUNDING_MARGIN * noise
+    bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
+    if not bad.any():
+        return None
+    return int(np.nonzero(bad)[0][np.argmin(np.abs(lam.real[bad]))])
+
+
+def _check_resolvable(model, U_range, lowest, problem):
+    """Refuse a range where the sign of ``Re λ`` is below rounding, naming the cause.
 
     The aerodynamic damping of the structural modes vanishes with ``U0`` while terms like
     the AoA sensor's ``ẏ/U0`` grow, so below some speed every ``Re λ`` of a lightly damped
@@ -147,19 +307,49 @@ def _check_resolvable(model, U_min, lowest):
     ``U_min``: ``eps ‖E⁻¹A‖``, or, for the eigenvalues it takes from the inverse form
     ``N = A⁻¹E`` where ``E`` is close to singular (docs/theory.md §5.5), ``eps ‖N‖ |λ|²``.
     ``lowest``: ``(eigenvalues, their rounding)`` at ``U_min``
-    (:func:`~aeroservo.analysis.continuation.eigenvalues_with_rounding`).
+    (:func:`~aeroservo.analysis.continuation.eigenvalues_with_rounding`).  Where the sign
+    is below rounding at ``U_max`` too, a larger ``U_min`` cannot help: the cause is an
+    extreme entry of the model's matrices (a controller's gain or sensor position), and
+    the message names the state it drives.
     """
-    lam, noise = lowest
-    noise = ROUNDING_MARGIN * noise
-    bad = (np.abs(lam.real) < noise) & (np.abs(lam.real) > NEUTRAL_TOL * np.abs(lam))
-    if bad.any():
-        j = np.nonzero(bad)[0][np.argmin(np.abs(lam.real[bad]))]
+    j = _unresolved(lowest)
+    if j is None:
+        return
+    U_min, U_max = U_range
+    lam, noise = lowest[0][j], ROUNDING_MARGIN * lowest[1][j]
+    (top,) = eigenvalues_with_rounding([problem], [U_max])
+    if _unresolved(top) is None:
         raise ValueError(
             f"U_min={U_min!r} m/s is too low for {model.label!r}: the real parts of its "
-            f"eigenvalues there ({abs(lam[j].real):.3g} 1/s) are below the "
-            f"rounding of the eigenproblem ({noise[j]:.3g} 1/s), so their sign has no "
-            "meaning; choose a larger U_min"
+            f"eigenvalues there ({abs(lam.real):.3g} 1/s) are below the rounding of the "
+            f"eigenproblem ({noise:.3g} 1/s), so their sign has no meaning; choose a larger "
+            "U_min"
         )
+    raise ValueError(
+        f"{model.label!r}: the real parts of its eigenvalues are below the rounding of the "
+        f"eigenproblem at U_min={U_min!r} m/s ({abs(lam.real):.3g} < {noise:.3g} 1/s) and "
+        f"at U_max={U_max!r} m/s as well, so no speed range helps; "
+        f"{_extreme_entry(model, U_min)}"
+    )
+
+
+def _extreme_entry(model, U):
+    """Which state's row of ``E⁻¹A`` (at speed ``U``) is extreme, in words."""
+    E, A = model.descriptor(np.array([float(U)]))[:2]
+    with np.errstate(all="ignore"):
+        try:
+            rows = np.abs(np.linalg.solve(E[0], A[0])).max(axis=1)
+        except np.linalg.LinAlgError:
+            rows = np.abs(A[0]).max(axis=1)
+    rows = np.where(np.isfinite(rows), rows, np.inf)
+    i = int(np.argmax(rows))
+    typical = float(np.median(rows[rows > 0])) if np.any(rows > 0) else 1.0
+    name, group = list(model.state_names)[i], list(model.state_groups)[i]
+    return (
+        f"the cause is the model: its matrix E⁻¹A has entries up to {rows[i]:.3g} in the row "
+        f"of state {name!r} ({group}), {rows[i] / typical:.3g} times the typical row; check "
+        f"the extreme values of what drives it (a controller's gain or sensor position)"
+    )
 
 
 def _speed_grid(U_range, n, speeds):
@@ -269,10 +459,10 @@ def stability_many(
     prefetch_speed_reasons(models, ranges)
     problems = [speed_problem(m) for m in models]
     lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
-    for model, rng, low in zip(models, ranges, lowest):
+    for model, rng, low, problem in zip(models, ranges, lowest, problems):
         if isinstance(model, Model):  # say where the theory has no meaning (§5)
             warn_degeneracies(model, rng, stacklevel=stacklevel)
-        _check_resolvable(model, rng[0], low)
+        _check_resolvable(model, rng, low, problem)
     results = continuation_many(
         problems,
         grids,
@@ -280,6 +470,10 @@ def stability_many(
         ranges=ranges,
         stacklevel=stacklevel,
     )
+    out = []
     for model, res in zip(models, results):
-        res.divergence_static, res.reversal = model.divergence_speed(), model.reversal_speed()
-    return results
+        div, rev = model.divergence_speed(), model.reversal_speed()
+        res = StabilityResult.of(res, divergence_static=div, reversal=rev)
+        res.rename_branches(_branch_names(model, res))
+        out.append(res)
+    return out

@@ -3,8 +3,8 @@
 * **Configurations** (the paper's rigid airfoil, undeflected flap and five controllers,
   and the model variants of paper Fig. 5) have one colour each, from the colour-blind-safe
   Okabe-Ito palette, used in every figure: :data:`CONFIG_COLOURS`, :func:`config_style`.
-* **Modes** (heave, pitch, flap, ...) are told apart by line style and a grey-blue scale
-  that no configuration uses: :data:`MODE_STYLES`.
+* **Modes** (heave, pitch, flap, ...) have one hue (Tol's muted palette, which no
+  configuration uses), one marker and one line style each: :data:`MODE_STYLES`.
 * **Boundaries** are told apart by kind: flutter solid, divergence dashed, the ``det E = 0``
   singularity dotted: :data:`BOUNDARY_STYLES`; crossing markers :data:`CROSSING_MARKERS`.
 * **Axis labels** are mathtext with units: :data:`LABELS`.
@@ -18,6 +18,7 @@ import contextlib
 
 __all__ = [
     "OKABE_ITO",
+    "TOL_MUTED",
     "CONFIG_COLOURS",
     "CONFIG_LINESTYLES",
     "config_style",
@@ -35,7 +36,22 @@ __all__ = [
     "rc_context",
     "new_figure",
     "mark_clipped",
+    "legend_outside",
+    "DESIGN_SPEED",
+    "INCOMPRESSIBLE_LIMIT",
+    "mark_context",
+    "context_handles",
 ]
+
+#: The reference section's design point [m/s] (the speed of the loop and gust analyses).
+DESIGN_SPEED = 60.0
+
+#: Flow speed of Mach 0.3 in the standard sea-level atmosphere (a = 340.3 m/s) [m/s]:
+#: above it the incompressible aerodynamics of the model lose accuracy.
+INCOMPRESSIBLE_LIMIT = 0.3 * 340.3
+
+_DESIGN = dict(color="0.65", lw=1.8, ls="-", alpha=0.7, zorder=1)
+_COMPRESSIBLE = dict(facecolor="none", edgecolor="0.87", hatch="///", lw=0, zorder=0)
 
 #: The Okabe-Ito palette (Okabe & Ito 2008), safe for the common colour-vision deficiencies.
 OKABE_ITO = {
@@ -59,10 +75,10 @@ CONFIG_COLOURS = {
     "aoa_34": OKABE_ITO["bluish green"],
     "dp_029": OKABE_ITO["vermillion"],
     "dp_08": OKABE_ITO["reddish purple"],
-    # model variants of paper Fig. 5 (the full model is "flap")
-    "quasi_steady": OKABE_ITO["vermillion"],
+    # model variants of paper Fig. 5 (the full model is "flap"): colours no controller uses
+    "quasi_steady": "#8C510A",
     "jones": OKABE_ITO["blue"],
-    "no_acceleration": OKABE_ITO["bluish green"],
+    "no_acceleration": "#5E3C99",
 }
 
 #: Line styles of the configurations: controllers solid, references and variants distinct.
@@ -165,24 +181,39 @@ def config_label(name, labels=None):
     return _CONFIG_LABELS.get(name, name)
 
 
-#: Modes (dominant degree of freedom) by line style and a grey-blue scale.
+#: Paul Tol's "muted" qualitative palette (colour-blind safe); the modes take these hues,
+#: which no configuration uses, so a mode and a configuration never share a colour.
+TOL_MUTED = {
+    "indigo": "#332288",
+    "rose": "#CC6677",
+    "green": "#117733",
+    "wine": "#882255",
+    "olive": "#999933",
+    "teal": "#44AA99",
+    "cyan": "#88CCEE",
+    "purple": "#AA4499",
+    "pale grey": "#BBBBBB",
+}
+
+#: Modes (the branch's identity where it starts): one hue, one marker and one line style
+#: each, the same in V-g, V-f and locus figures.  The markers sit on computed points.
 MODE_STYLES = {
-    "heave": dict(color="#08306B", ls="-"),
-    "pitch": dict(color="#2171B5", ls="--"),
-    "flap": dict(color="#6BAED6", ls="-."),
-    "actuator": dict(color="#525252", ls=":"),
-    "streamwise": dict(color="#969696", ls=(0, (5, 1, 1, 1))),
-    "wake": dict(color="#BDBDBD", ls=(0, (1, 1))),
+    "heave": dict(color=TOL_MUTED["indigo"], ls="-", marker="D"),
+    "pitch": dict(color=TOL_MUTED["rose"], ls="--", marker="P"),
+    "flap": dict(color=TOL_MUTED["green"], ls="-.", marker="h"),
+    "actuator": dict(color=TOL_MUTED["wine"], ls=":", marker="p"),
+    "streamwise": dict(color=TOL_MUTED["olive"], ls=(0, (5, 1, 1, 1)), marker="H"),
+    "wake": dict(color=TOL_MUTED["pale grey"], ls=(0, (1, 1)), marker="."),
 }
 
 
 #: Several flap modes (``flap1``, ``flap2``, ...): the first keeps the flap's style, the
-#: others darker blues with their own dashes (cycled beyond four).
+#: others their own hue, marker and dashes (cycled beyond four).
 FLAP_MODE_STYLES = (
     MODE_STYLES["flap"],
-    dict(color="#4292C6", ls=(0, (4, 1.5, 1, 1.5, 1, 1.5))),
-    dict(color="#9ECAE1", ls=(0, (7, 2))),
-    dict(color="#3182BD", ls=(0, (2, 1))),
+    dict(color=TOL_MUTED["teal"], ls=(0, (4, 1.5, 1, 1.5, 1, 1.5)), marker="8"),
+    dict(color=TOL_MUTED["purple"], ls=(0, (7, 2)), marker="d"),
+    dict(color=TOL_MUTED["cyan"], ls=(0, (2, 1)), marker="*"),
 )
 
 
@@ -194,7 +225,7 @@ def _flap_index(mode):
 
 
 def mode_style(mode):
-    """Line keywords of a mode (``color``, ``ls``); unknown modes dark grey, solid.
+    """Line keywords of a mode (``color``, ``ls``, ``marker``); unknown modes dark grey, solid.
 
     Parameters
     ----------
@@ -204,7 +235,7 @@ def mode_style(mode):
     j = _flap_index(mode)
     if j is not None:
         return dict(FLAP_MODE_STYLES[(j - 1) % len(FLAP_MODE_STYLES)])
-    return dict(MODE_STYLES.get(mode, dict(color="0.25", ls="-")))
+    return dict(MODE_STYLES.get(mode, dict(color="0.25", ls="-", marker="o")))
 
 
 def mode_label(mode):
@@ -320,3 +351,72 @@ def mark_clipped(ax, x, y, lo, hi, color="0.3"):
             ax.plot(x[start], np.full(start.sum(), edge), marker, **kw)
             n += int(start.sum())
     return n
+
+
+def legend_outside(ax, handles=None, labels=None, side="right", **kw):
+    """A legend beside ``ax`` (right of it, or below with ``side='below'``), never over data.
+
+    Constrained layout makes room for it.  Extra keywords go to ``Axes.legend``.
+
+    Parameters
+    ----------
+    ax : matplotlib axes.
+    handles, labels : sequences, optional
+        As for ``Axes.legend`` (default the labelled artists of ``ax``).
+    side : {'right', 'below'}
+    """
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+        seen = {}
+        for h, lab in zip(handles, labels):
+            if lab and not lab.startswith("_") and lab not in seen:
+                seen[lab] = h
+        handles, labels = list(seen.values()), list(seen)
+    if side == "below":
+        kw.setdefault("loc", "upper center")
+        kw.setdefault("bbox_to_anchor", (0.5, -0.16))
+        kw.setdefault("frameon", False)
+    else:
+        kw.setdefault("loc", "upper left")
+        kw.setdefault("bbox_to_anchor", (1.02, 1.0))
+        kw.setdefault("borderaxespad", 0.0)
+    kw.setdefault("fontsize", "small")
+    if labels is None:
+        return ax.legend(handles=handles, **kw)
+    return ax.legend(handles, labels, **kw)
+
+
+def mark_context(ax, axis="y", top=None):
+    """The model's physical context on a speed axis: the design point (a line at
+    :data:`DESIGN_SPEED`) and the speeds above Mach 0.3 (:data:`INCOMPRESSIBLE_LIMIT`,
+    hatched), where compressibility, which the model neglects, matters.
+
+    Parameters
+    ----------
+    ax : matplotlib axes.
+    axis : {'y', 'x'}
+        The axis that carries the flow speed.
+    top : float, optional
+        End of the hatched band (default far beyond the axis).
+    """
+    top = 1e4 if top is None else top
+    if axis == "y":
+        ax.axhline(DESIGN_SPEED, **_DESIGN)
+        ax.axhspan(INCOMPRESSIBLE_LIMIT, top, **_COMPRESSIBLE)
+    else:
+        ax.axvline(DESIGN_SPEED, **_DESIGN)
+        ax.axvspan(INCOMPRESSIBLE_LIMIT, top, **_COMPRESSIBLE)
+
+
+def context_handles():
+    """Legend entries of :func:`mark_context`."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    return [
+        Line2D([], [], label=f"design point {DESIGN_SPEED:g} m/s", **_DESIGN),
+        Patch(
+            label=f"above Mach 0.3 ({INCOMPRESSIBLE_LIMIT:.0f} m/s): compressibility neglected",
+            **dict(_COMPRESSIBLE, edgecolor="0.6"),
+        ),
+    ]

@@ -36,10 +36,13 @@ from aeroservo.paper.reference import (  # noqa: E402
 )
 from aeroservo.paper.studies import run_study  # noqa: E402
 from aeroservo.paper.theodorsen import theodorsen_function  # noqa: E402
-from aeroservo.paper.validation import convergence_study  # noqa: E402
+from aeroservo.paper.validation import convergence_study, cross_validation  # noqa: E402
 from aeroservo.plotting import diagnostics, stability  # noqa: E402
 from aeroservo.plotting.loci import plot_gust_step  # noqa: E402
-from aeroservo.plotting.validation import plot_convergence  # noqa: E402
+from aeroservo.plotting.validation import (  # noqa: E402
+    plot_convergence,
+    plot_cross_validation_study,
+)
 
 STUDIES = {
     "flap_stiffness": "study1_flap_stiffness",
@@ -50,7 +53,7 @@ STUDIES = {
 
 
 def _save(fig, name):
-    fig.savefig(os.path.join(HERE, f"{name}.png"), dpi=110)
+    fig.savefig(os.path.join(HERE, f"{name}.png"), dpi=150)
     print("wrote", name)
 
 
@@ -60,6 +63,17 @@ def studies(quick=False):
             run_study(name, tmp, n_values=10 if quick else None, quiet=True)
             shutil.copy(os.path.join(tmp, f"{name}.png"), os.path.join(HERE, f"{out}.png"))
             print("wrote", out)
+
+
+def validation_figures(quick=False):
+    """Paper Figs 1 and 4 at full resolution (every 0.1 of the ratio) with the
+    Theodorsen-Garrick curves."""
+    study = cross_validation(quick=quick)
+    for n, name in ((2, "paper_fig1_two_dof"), (3, "paper_fig4_three_dof")):
+        part = type(study)([c for c in study.curves if c.study == n], study.seconds)
+        fig = Figure(layout="constrained", figsize=(7.5, 7.2))
+        plot_cross_validation_study(part, axes=[fig.subplots()])
+        _save(fig, name)
 
 
 def diagnostics_figures():
@@ -118,18 +132,18 @@ def diagnostics_figures():
 
     dp = reference_model("dp_08")
     resp = modes.loop_response(dp, 60.0)
-    fig = Figure(layout="constrained", figsize=(12, 4.6))
+    fig = Figure(layout="constrained", figsize=(12.5, 5.2))
     gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 1))
     a1 = fig.add_subplot(gs[0, 0])
     axes = [a1, fig.add_subplot(gs[1, 0], sharex=a1), fig.add_subplot(gs[:, 1])]
     resp.plot(axes=axes, ultimate_gain=ultimate_gain(dp, 60.0))
     _save(fig, "loop_bode_nyquist")
 
-    fig = Figure(layout="constrained", figsize=(6.5, 5))
+    fig = Figure(layout="constrained", figsize=(8.5, 5))
     root_locus(reference_model("heave"), 60.0).plot(ax=fig.subplots(), upper_only=True)
     _save(fig, "root_locus")
 
-    fig = Figure(layout="constrained", figsize=(6.5, 5))
+    fig = Figure(layout="constrained", figsize=(8.5, 5))
     speed_locus(reference_model("dp_08")).plot(ax=fig.subplots())
     _save(fig, "speed_locus")
 
@@ -148,4 +162,5 @@ def diagnostics_figures():
 
 if __name__ == "__main__":
     studies(quick="--quick" in sys.argv)
+    validation_figures(quick="--quick" in sys.argv)
     diagnostics_figures()
