@@ -95,3 +95,31 @@ def test_uniform_wing_one_shape_is_the_typical_section():
     assert rw.flutter_speed == pytest.approx(rs.flutter_speed, rel=1e-8)
     assert rw.flutter.frequency == pytest.approx(rs.flutter.frequency, rel=1e-8)
     assert wing.divergence_speed() == pytest.approx(sec.divergence_speed(), rel=1e-12)
+
+
+def test_span_shapes_and_bad_input():
+    # span_shapes at the strip centres is T_s q (the strips' own heave and pitch rows).
+    from aeroservo.model.strips import FlapSegment as Seg
+
+    table = SpanTable.uniform(6.096, 2 * B, (1 + EA) / 2, (1 + CG) / 2, M, I_EA, 9.77e6, 0.987e6)
+    flap = Flap(cubic_flap(0.6, 1.0), 150.0, 0.02, 0.3, 0.2, 0.01)
+    w = WingModel(table, uniform_modes(table, 2, 2), flaps=(Seg(2.0, 3.0, flap),), n_strips=6)
+    x = np.random.default_rng(1).normal(size=w.n_states)
+    sh = w.span_shapes(x, w.strips.r)
+    q = x[w.nq : 2 * w.nq]
+    for s in range(w.strips.n):
+        T = w._maps[s][0]
+        assert sh["w"][s] == pytest.approx(T[0] @ q, rel=1e-12)
+        assert sh["theta"][s] == pytest.approx(T[1] @ q, rel=1e-12)
+    inside = w.strips.segment >= 0
+    assert np.all(sh["flap_te"][~inside] == 0) and np.all(sh["flap_te"][inside] != 0)
+    with pytest.raises(ValueError, match="r="):
+        SpanTable([0.0, 2.0, 1.0], 1.0, 0.3, 0.4, 1.0, 1.0, 1.0, 1.0)
+    with pytest.raises(ValueError, match="x_cg"):
+        SpanTable.uniform(2.0, 1.0, 0.3, 1.2, 1.0, 1.0, 1.0, 1.0)
+    with pytest.raises(TypeError, match="modes must be a ModalBasis"):
+        WingModel(table, "two modes")
+    with pytest.raises(ValueError, match="rule="):
+        WingModel(table, uniform_modes(table, 1, 1), rule="simpson")
+    with pytest.raises(ValueError, match="x must be a state vector"):
+        w.span_shapes(np.zeros(3))

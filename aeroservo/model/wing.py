@@ -652,6 +652,38 @@ class WingModel(ModelBase):
     def reversal_speed(self) -> float | None:
         return None
 
+    def span_shapes(self, x, r=None) -> dict:
+        """A state vector's motion along the span: bending, twist and flap deflection.
+
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            A (complex) state vector, e.g. a crossing's ``eigenvector``; its displacement
+            part ``q`` is used.
+        r : array_like, optional
+            Span stations [m]; default the modal basis' nodes.
+
+        Returns
+        -------
+        dict
+            ``'r'`` [m]; ``'w'`` [m] and ``'theta'`` [rad] per unit state; ``'flap_te'``, the
+            flaps' trailing-edge displacement over the local half chord (``Σ_j ū_j(1) β_j``
+            of the segment covering each station, 0 elsewhere).
+        """
+        x = np.asarray(x)
+        if x.shape != (self.n_states,):
+            raise ValueError(f"x must be a state vector of {self.n_states} entries, got {x.shape}")
+        r = self.modes.r if r is None else np.atleast_1d(np.asarray(r, dtype=float))
+        q = x[self.nq : 2 * self.nq]
+        W, TH = self.modes.at(r)
+        te = np.zeros(r.size, dtype=q.dtype)
+        for g, off in zip(self.flaps, self._flap_offsets[0]):
+            modes = g.flap.modes if g.nf > 1 else (g.flap,)
+            u = np.array([f.shape.u_te for f in modes])
+            inside = (r >= g.r_start) & (r <= g.r_end)
+            te[inside] = u @ q[self.nm + off : self.nm + off + g.nf]
+        return {"r": r, "w": W @ q[: self.nm], "theta": TH @ q[: self.nm], "flap_te": te}
+
     # ------------------------------------------------------------------ frequency domain
     def frequency_matrix(self, U, s, lift=None):
         """The dynamic matrix ``D(s; U0)`` of the wing's coordinates (docs/wing.md (W.11));

@@ -60,20 +60,28 @@ def mode_shapes():
 
 
 def flutter_mode():
-    w = WingModel(GOLAND, uniform_modes(GOLAND, 4, 3), indicial=JONES, n_strips=10)
-    r = stability(w, (20, 250), 60)
-    f = r.flutter
-    q = f.eigenvector[w.nq : 2 * w.nq]  # displacement states
-    W, T = w.modes.w @ q[: w.nm], w.modes.theta @ q[: w.nm]
-    ref = W[-1] / B
-    W, T = W / (B * ref), T / ref
+    """The flutter mode of the Goland wing with the mid-span Δp flap (docs/wing.md §8)."""
+    from aeroservo.files.wing import load_wing, wing_example_path
+
+    w = load_wing(wing_example_path("goland_dp_flap")).model
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        f = stability(w, (20, 400), 60).flutter
+    sh = w.span_shapes(f.eigenvector, np.linspace(0.0, w.table.length, 241))
+    ref = sh["w"][-1] / B
     fig = Figure(figsize=(8, 3.4), layout="constrained")
     ax_a, ax_p = fig.subplots(1, 2, sharex=True)
-    for y, lab, c in ((W, "bending w / b", COLOURS[0]), (T, "twist θ [rad]", COLOURS[1])):
-        ax_a.plot(w.modes.r, np.abs(y), color=c, label=lab)
-        ax_p.plot(w.modes.r[1:], np.degrees(np.angle(y[1:])), color=c, label=lab)
-    ax_a.set(xlabel="span r [m]", ylabel="amplitude (tip bending = 1)")
-    ax_a.set_title(f"flutter mode, {f.U:.1f} m/s, {f.frequency:.1f} rad/s", fontsize=10)
+    curves = (
+        (sh["w"] / (B * ref), "bending w / b", COLOURS[1]),
+        (sh["theta"] / ref, "twist θ [rad]", COLOURS[2]),
+        (sh["flap_te"] / ref, "flap TE u / b", COLOURS[0]),
+    )
+    for y, lab, c in curves:
+        on = np.abs(y) > 0
+        ax_a.plot(sh["r"][on], np.abs(y[on]), color=c, label=lab)
+        ax_p.plot(sh["r"][on][1:], np.degrees(np.angle(y[on][1:])), color=c, label=lab)
+    ax_a.set(xlabel="span r [m]", ylabel="amplitude (tip bending w/b = 1)")
+    ax_a.set_title(f"flutter mode, Δp flap, {f.U:.1f} m/s, {f.frequency:.1f} rad/s", fontsize=10)
     ax_p.set(xlabel="span r [m]", ylabel="phase [deg]")
     ax_a.legend(loc="upper left", fontsize=8, frameon=False)
     _save(fig, "wing_goland_flutter_mode")
