@@ -112,3 +112,11 @@ def test_segment_and_csv_errors(tmp_path):
     path.write_text(text)
     with pytest.raises(SectionFileError, match=r"t.csv:1: header: missing column\(s\) x_ea"):
         load_wing(path)
+
+
+def test_cli_stability_on_a_wing_file(capsys):
+    from aeroservo.cli import main
+
+    assert main(["stability", wing_example_path("goland")]) == 0
+    out = capsys.readouterr().out
+    assert "Goland wing" in out and "137.33" in out and "252.28" in out

@@ -26,7 +26,14 @@ from ._flaps import _read_flap_terms
 from ._source import NONNEG, POS, Src, Table, file_name, wrap
 from .reader import _read_aero, _read_controller
 
-__all__ = ["WingCase", "load_wing", "loads_wing", "wing_examples", "wing_example_path"]
+__all__ = [
+    "WingCase",
+    "load_wing",
+    "loads_wing",
+    "is_wing_file",
+    "wing_examples",
+    "wing_example_path",
+]
 
 COLUMNS = (
     ("r_m", "r"),
@@ -304,6 +311,20 @@ def loads_wing(text, path="<string>") -> WingCase:
         name=name,
     )
     return WingCase(model, U_range, n, source=str(path))
+
+
+def is_wing_file(path) -> bool:
+    """Whether the file at ``path`` is a wing file: a line ``[wing]`` opens a table.
+
+    Parameters
+    ----------
+    path : str or path-like
+    """
+    try:
+        with open(file_name("path", path), encoding="utf-8") as fh:
+            return any(re.match(r"^\s*\[\s*wing\s*\]\s*(#.*)?$", line) for line in fh)
+    except (OSError, UnicodeDecodeError):
+        return False
 
 
 def load_wing(path) -> WingCase:

@@ -250,6 +250,12 @@ class WingModel(ModelBase):
         return tuple(out)
 
     @property
+    def t_half(self):
+        """The actuator half times [s], one per flap coordinate (``0.0`` without flaps),
+        as the section model's ``t_half``."""
+        return self.t_halves or 0.0
+
+    @property
     def t_halves(self) -> tuple:
         return tuple(g.t_half for g in self.flaps for _ in range(g.nf))
 
@@ -338,6 +344,20 @@ class WingModel(ModelBase):
             Span station [m].
         """
         return local_section(self.table, r, self.rho)
+
+    @property
+    def section(self) -> Section:
+        """The reference section: the root's (:meth:`section_at`), with ``ω_α`` the
+        frequency of the basis' first torsion mode (the highest frequency if it has none):
+        the speed scale ``b ω_α`` of the default sweep range."""
+        sec = self.section_at(0.0)
+        om = self.modes.frequencies()
+        tors = [i for i, n in enumerate(self.modes.names) if n.startswith("torsion")]
+        diag = np.sqrt(np.diag(self.modes.stiffness) / np.diag(self.modes.mass))
+        w = float(diag[tors[0]]) if tors else float(om.max())
+        from dataclasses import replace
+
+        return replace(sec, omega_alpha=w)
 
     def _section_model(self, s, segment):
         flap = None if segment < 0 else self.flaps[segment].flap
