@@ -43,6 +43,8 @@ def _wing(flaps, controllers, **kw):
 def _check_singular(wing, U=110.0):
     lam = eigenvalues(wing, [U])[0]
     lam = lam[np.argsort(np.abs(lam))]
+    poles = [np.log(0.5) / t for t in wing.t_halves if t > 0]  # D(s) is infinite there
+    lam = np.array([s for s in lam if all(abs(s - p) > 1e-8 * abs(p) for p in poles)])
     for s in lam[:: max(1, lam.size // 8)]:
         sv = np.linalg.svd(wing.frequency_matrix(U, s, lift=JONES), compute_uv=False)
         assert sv[-1] < 1e-10 * sv[0], s
@@ -139,3 +141,13 @@ def test_gain_sweep_and_plant_export():
     np.testing.assert_allclose(
         np.sort_complex(np.linalg.eigvals(sys.A)), np.sort_complex(eigenvalues(w, [120.0])[0])
     )
+
+
+def test_heave_and_own_wake_dp_controllers_together():
+    # A Δp sensor with its own wake states (off the strip centres) beside a heave loop.
+    seg = FlapSegment(2.25, 3.75, FLAP)
+    ctrls = (
+        SpanController(PressureDifference(-0.5, -0.8), 3.1),
+        SpanController(HeavePD(1.0, 0.02), 6.0),
+    )
+    _check_singular(_wing((seg,), ctrls))

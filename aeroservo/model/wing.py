@@ -508,24 +508,51 @@ class WingModel(ModelBase):
     def _sensor_row(self, i, U):
         """``(Σ gain · signal, w34 at the sensor or None)`` of span controller ``i`` over the
         wing's basis, each (k, size)."""
+        signals, gains, w34 = self.signal_rows(i, U)
+        out = sum(gains[sig][:, None] * r for sig, r in signals.items())
+        return out, w34
+
+    def signal_rows(self, i, U):
+        """The raw sensor signals of span controller ``i`` as rows over the wing's basis.
+
+        Parameters
+        ----------
+        i : int
+            Index into :attr:`controllers`.
+        U : array_like
+            Flow speeds [m/s] (checked).
+
+        Returns
+        -------
+        signals : dict
+            Signal name (``'y'``, ``'y_dot'``, ``'alpha_ctrl'``, ``'dp'``) -> row (k, size):
+            bending deflection [m] and its rate, inflow angle [rad], pressure jump [Pa] at
+            the sensor station.
+        gains : dict
+            The controller's gains on them (k,).
+        w34 : ndarray or None
+            The 3/4-chord downwash row at the sensor if it has its own wake states.
+        """
+        U = as_speeds(U)
         c = self.controllers[i]
         sm, seg, cover, gm = self._sensor_models(c)
         P = self._sensor_P(i)
         rows = sm.rows(U)
-        out = np.zeros((U.size, sm.basis.size))
         ctrl = c.controller
-        for sig, g in ctrl.gains(gm, U).items():
+        gains = ctrl.gains(gm, U)
+        out = {}
+        for sig in gains:
             if sig == "alpha_ctrl":
                 r = sm.aoa_row(U, ctrl.eps_ctrl)
             elif sig == "dp":
                 r = sm.dp_row(U, sm.pressure_at(ctrl.eps_p), rows["w34"], rows["w_eff"])
             else:
-                r = np.zeros_like(out)
+                r = np.zeros((U.size, sm.basis.size))
                 name = sig[:-4] if sig.endswith("_dot") else sig
-                i = sm.dof_names.index(name)
-                r[:, (sm.basis.qd if sig.endswith("_dot") else sm.basis.q).start + i] = 1.0
-            out += g[:, None] * r
-        return out @ P, (rows["w34"] @ P if i in self._wake_sensors else None)
+                col = sm.dof_names.index(name)
+                r[:, (sm.basis.qd if sig.endswith("_dot") else sm.basis.q).start + col] = 1.0
+            out[sig] = r @ P
+        return out, gains, (rows["w34"] @ P if i in self._wake_sensors else None)
 
     @cached_property
     def _wake_half_chords(self):
