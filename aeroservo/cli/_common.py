@@ -202,8 +202,8 @@ def json_text(data) -> str:
 def load_file_case(path):
     """The :class:`~aeroservo.files.Case` of ``path``, or the
     :class:`~aeroservo.files.wing.WingCase` of a wing file (one with a ``[wing]`` table)."""
+    from ..files import load_case
     from ..files.wing import is_wing_file, load_wing
-    from ..model.sectionfile import load_case
 
     if is_wing_file(path):
         return load_wing(path)
