@@ -747,6 +747,15 @@ class WingModel(ModelBase):
         """
         return wingfreq.frequency_matrix(self, U, s, lift)
 
+    def _strip_loads(self, sm, U, s, lift):
+        """One strip's ``F(s)`` and ``(w_3/4(s), w_eff(s))`` (W.10); a subclass may change
+        the strip's speed."""
+        return wingfreq._strip_loads(self, sm, U, s, lift)
+
+    def _sensor_vector(self, c, U, s, lift):
+        """A span controller's ``Σ gain · signal(s)`` as a row over the wing's q (W.11)."""
+        return wingfreq._sensor_vector(self, c, U, s, lift)
+
     def exact_eigenvalue(self, U, s0, lift=None, tol=1e-12, max_iter=50):
         """An eigenvalue of ``D(s; U0) q = 0`` near ``s0`` (docs/wing.md (W.13));
         :func:`aeroservo.model.wingfreq.exact_eigenvalue`.

@@ -36,6 +36,9 @@ def theodorsen_p(p):
 def frequency_matrix(wing, U, s, lift=None):
     """The dynamic matrix ``D(s; U0)`` of a wing's coordinates (docs/wing.md (W.11)).
 
+    The strips' loads and the sensors go through the model's own ``_strip_loads`` and
+    ``_sensor_vector`` (a subclass, the rotating blade, sets each strip's speed there).
+
     ``D(s) = M s² + C s + K - Σ_s Δr Tᵀ F_s(s) T - K_c G_a(s) β_set(s)`` with each strip's
     wake by the lift deficiency ``C(s b/U0)`` instead of lag states: exact Theodorsen
     (``lift=None``, continued to complex ``s`` by :func:`theodorsen_p`) or an
@@ -57,7 +60,7 @@ def frequency_matrix(wing, U, s, lift=None):
     D = M * s * s + C * s + K
     for i, sm in enumerate(wing._strip_models):
         T = wing._maps[i][0]
-        Fq, _ = _strip_loads(wing, sm, U, s, lift)
+        Fq, _ = wing._strip_loads(sm, U, s, lift)
         D -= wing.strips.dr[i] * T.T @ Fq @ T
     if wing.nf:
         G = np.array([1.0 if t == 0 else lag_rate(t) / (lag_rate(t) - s) for t in wing.t_halves])
@@ -65,7 +68,7 @@ def frequency_matrix(wing, U, s, lift=None):
         for c in wing.controllers:
             j0 = wing._flap_offsets[0][c.segment]
             w = c.controller.weights(wing.flaps[c.segment].nf)
-            bset[j0 : j0 + w.size] += np.outer(w, _sensor_vector(wing, c, U, s, lift))
+            bset[j0 : j0 + w.size] += np.outer(w, wing._sensor_vector(c, U, s, lift))
         D -= (kc * G[None, :]) @ bset
     return D
 
@@ -94,7 +97,7 @@ def _sensor_vector(wing, c, U, s, lift):
     ctrl = c.controller
     Ua = np.array([U])
     out = np.zeros(sm.nq, dtype=complex)
-    _, (v34, veff) = _strip_loads(wing, sm, U, s, lift)
+    _, (v34, veff) = wing._strip_loads(sm, U, s, lift)
     for sig, g in ctrl.gains(gm, Ua).items():
         g = float(g[0])
         if sig == "alpha_ctrl":
@@ -139,8 +142,8 @@ def exact_eigenvalue(wing, U, s0, lift=None, tol=1e-12, max_iter=50):
     s = complex(s0)
     for _ in range(check_int("max_iter", max_iter, minimum=1)):
         h = 1e-6 * max(abs(s), 1.0)
-        D = frequency_matrix(wing, U, s, lift)
-        dD = (frequency_matrix(wing, U, s + h, lift) - frequency_matrix(wing, U, s - h, lift)) / (
+        D = wing.frequency_matrix(U, s, lift)
+        dD = (wing.frequency_matrix(U, s + h, lift) - wing.frequency_matrix(U, s - h, lift)) / (
             2 * h
         )
         step = -1.0 / np.trace(np.linalg.solve(D, dD))
@@ -173,13 +176,13 @@ def exact_flutter(wing, U0, omega0, lift=None, tol=1e-10, max_iter=40):
         Flutter speed [m/s] and frequency [rad/s].
     """
     U_a, U_b = float(U0), float(U0) * 1.01
-    s_a = exact_eigenvalue(wing, U_a, 1j * omega0, lift)
-    s_b = exact_eigenvalue(wing, U_b, s_a, lift)
+    s_a = wing.exact_eigenvalue(U_a, 1j * omega0, lift)
+    s_b = wing.exact_eigenvalue(U_b, s_a, lift)
     for _ in range(check_int("max_iter", max_iter, minimum=1)):
         if s_b.real == s_a.real:
             break
         U_c = U_b - s_b.real * (U_b - U_a) / (s_b.real - s_a.real)
-        s_c = exact_eigenvalue(wing, U_c, s_b, lift)
+        s_c = wing.exact_eigenvalue(U_c, s_b, lift)
         U_a, s_a, U_b, s_b = U_b, s_b, U_c, s_c
         if abs(U_b - U_a) <= tol * U_b:
             break
