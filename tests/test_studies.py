@@ -52,7 +52,7 @@ def test_study1_flap_raises_flutter_speed_at_reference(s1):
 
 def test_study1_flap_mode_at_low_stiffness_rising_then_falling(s1):
     x, f = s1.values("flap"), s1.upper_limit("flap")
-    modes = s1.boundary("flap", attribute="mode")
+    modes = s1.boundary("flap", attribute="dominant")  # the group at the crossing
     imax = int(np.argmax(f))
     assert 2.0 < x[imax] < 6.0
     assert all(m == "flap" for m in modes[x < 3.0])  # the flap mode flutters

@@ -404,7 +404,8 @@ class SweepResult(ResultMixin):
 
     def boundary(self, configuration, kind="flutter", direction=1, attribute="U", **fixed):
         """First crossing of ``kind``/``direction`` at every point; ``attribute`` of it
-        (``'U'``, ``'frequency_hz'``, ``'mode'``); ``nan``/``''`` where there is none.
+        (``'U'``, ``'frequency_hz'``, ``'mode'``, ``'dominant'``); ``nan``/``''`` where
+        there is none.
 
         Parameters
         ----------
@@ -416,23 +417,26 @@ class SweepResult(ResultMixin):
             ``+1`` (stability lost) or ``-1`` (regained).
         attribute : str
             Attribute of the :class:`~aeroservo.analysis.continuation.Crossing`:
-            ``'U'`` [m/s], ``'frequency'`` [rad/s], ``'frequency_hz'`` [Hz], ``'mode'``.
+            ``'U'`` [m/s], ``'frequency'`` [rad/s], ``'frequency_hz'`` [Hz], ``'mode'``
+            (the branch's name where it starts), ``'dominant'`` (the group dominant at the
+            crossing).
         **fixed
             Parameters held at a value (see :meth:`select`).
 
         Returns
         -------
         ndarray
-            One value per point of :meth:`select` (``object`` dtype for ``'mode'``).
+            One value per point of :meth:`select` (``object`` dtype for the names).
         """
+        named = attribute in ("mode", "dominant")
         out = []
         for p in self.select(configuration, **fixed):
             c = p.first(kind, direction)
             if c is None:
-                out.append("" if attribute == "mode" else math.nan)
+                out.append("" if named else math.nan)
             else:
                 out.append(getattr(c, attribute))
-        return np.array(out, dtype=object if attribute == "mode" else float)
+        return np.array(out, dtype=object if named else float)
 
     def point(self, configuration, **values):
         """The single point of ``configuration`` at the given parameter values.
