@@ -175,6 +175,25 @@ def test_narrow_band_inside_one_cell():
     assert r.crossings[0].frequency == pytest.approx(1.0, rel=1e-9)
 
 
+def test_generic_result_is_parameter_neutral():
+    # the closed form of _pair: crossings at p0 ∓ √eps; the result speaks of p, not of U
+    p0, eps = 0.37, 1e-6
+    r = cont.continuation(_pair(p0, eps), [0.0, 1.0, 2.0], xtol_rel=1e-12)
+    assert isinstance(r, cont.ContinuationResult) and not hasattr(r, "U_range")
+    assert not hasattr(r, "divergence_static") and r.value_range == (0.0, 2.0)
+    d = json.loads(r.to_json())
+    assert d["parameter"] == "p" and d["p_range"] == [0.0, 2.0]
+    assert d["crossings"][0]["p"] == pytest.approx(p0 - math.sqrt(eps), rel=1e-10)
+    assert d["upper_limit_p"] == r.crossings[0].value
+    assert d["stable_intervals"][0]["hi"] == r.crossings[0].value
+    # the branch names: the dominant group at the first value, on every crossing
+    assert r.crossings[0].mode == r.branch_names[r.crossings[0].branch] == "a"
+    assert r.crossings[0].participation == pytest.approx({"a": 1.0, "b": 0.0})
+    # the queries, one implementation for every result
+    assert r.upper_limit == cont.upper_limit(r.stable_intervals)
+    assert r.first("flutter", -1) is cont.first_crossing(r.crossings, "flutter", -1)
+
+
 def test_eigenvalue_through_infinity_is_singular():
     # E = diag(1, p - 0.3), A = diag(-2, 1): λ₂ = 1/(p - 0.3) goes through ∞ at p = 0.3
     def matrices(p):
