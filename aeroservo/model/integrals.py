@@ -49,7 +49,9 @@ value is done by singularity subtraction: ``G(t) - G(φ)`` (sensor on the flap) 
 ``∫_{-Θ}^{Θ} cot((φ-t)/2) dt = 2 ln|sin((φ+Θ)/2) / sin((φ-Θ)/2)|``.  The outer ``P``
 integral (whose integrand has ``(Θ-φ) ln(Θ-φ)``-type end behaviour at the hinge) is tanh-sinh
 on ``[0, Θ]``.  The tanh-sinh level (step ``2^-level``) is raised until two successive levels
-agree to 1e-14.
+agree to 1e-14.  Several modes on one hinge share the nodes, ``cos``, ``sin`` and kernel
+values, so ``n`` modes cost ``n`` evaluations of ``f`` per level, not ``n²/2``; each mode and
+each pair still stops at its own level (the digits of the pair alone).
 """
 
 from __future__ import annotations
