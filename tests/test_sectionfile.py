@@ -986,3 +986,44 @@ def test_theodorsen_scales_are_all_or_none(scales):
     assert (s.b, s.rho) == (0.3, 1.2) and s.omega_alpha == pytest.approx(2 * math.pi * 5.0)
     reduced = loads_case(text).model.section  # none: b = 1 m, ω_α = 1 rad/s, ρ = 1 kg/m³
     assert (reduced.b, reduced.omega_alpha, reduced.rho) == (1.0, 1.0, 1.0)
+
+
+# ------------------------------------------------------------------ the key table's defaults
+def _defaults():
+    """``(table, key, TOML text)`` of every documented default that is one TOML value."""
+    import tomllib
+
+    from aeroservo.files.schema import KEYS
+
+    out = []
+    for k in KEYS:
+        token = k.default.split(";")[0].split(" (")[0].strip()
+        try:
+            tomllib.loads(f"v = {token}")
+        except tomllib.TOMLDecodeError:
+            continue
+        out.append((k.table, k.name, token))
+    return out
+
+
+def _set_key(text, table, key, value):
+    """``text`` with ``key`` of ``[table]`` set to ``value`` (``None``: the line removed)."""
+    lines, current, done = text.splitlines(), "", False
+    for i, line in enumerate(lines):
+        s = line.strip()
+        if s.startswith("["):
+            current = s.strip("[]").split("]")[0]
+        elif current == table and s.split("=")[0].strip() == key:
+            lines[i] = "" if value is None else f"{key} = {value}"
+            done = True
+    return "\n".join(lines) + "\n" if done else None
+
+
+@pytest.mark.parametrize(("table", "key", "default"), _defaults(), ids=lambda v: str(v))
+def test_documented_default_is_what_the_reader_takes(table, key, default):
+    # independent source: the reader itself, with the key absent and given its documented value
+    text = template()
+    absent = _set_key(text, table, key, None)
+    if absent is None:
+        pytest.skip(f"[{table}] {key} is not in the template")
+    assert loads_case(absent) == loads_case(_set_key(text, table, key, default))
