@@ -65,7 +65,18 @@ def theodorsen_C(k):
 
 def lift_deficiency(C):
     """The lift deficiency function of ``C``: Theodorsen's (``None``/``'theodorsen'``), an
-    :class:`~aeroservo.model.aerodynamics.IndicialSet`'s rational one, or a callable."""
+    :class:`~aeroservo.model.aerodynamics.IndicialSet`'s rational one, or a callable.
+
+    Parameters
+    ----------
+    C : None, 'theodorsen', IndicialSet or callable
+        The choice; the rational function of a set accepts complex ``k`` (continuation).
+
+    Returns
+    -------
+    callable
+        ``k -> C(k)``, complex.
+    """
     if C is None or (isinstance(C, str) and C == "theodorsen"):
         return theodorsen_C
     if isinstance(C, IndicialSet):
@@ -246,6 +257,18 @@ class FrequencyForm:
         Its roots are those of ``det D``, the actuator poles ``λ_j`` (real, never neutral)
         and the user controller's poles; on ``s = iω`` with ``U0 = ωb/k`` real they are the
         neutral points.
+
+        Parameters
+        ----------
+        k : float
+            Reduced frequency ``ωb/U0`` (> 0).
+        C : None, 'theodorsen', IndicialSet or callable
+            Lift deficiency (default Theodorsen's exact function), evaluated at ``k``.
+
+        Returns
+        -------
+        tuple
+            ``(e, [N_0, N_1, ..])``, complex ``(nq, nq)`` matrices.
         """
         c = self.b / (1j * float(k))
         Ck = complex(np.asarray(lift_deficiency(C)(float(k))))
