@@ -84,28 +84,33 @@ def _sysname(text) -> str:
 
 
 def _loops(model) -> tuple:
-    """``Loop(name, sensor, flaps)`` of each built-in controller, in order.
+    """``Loop(name, sensor, flaps)`` of each built-in feedback loop, in order: ``model.loops``.
 
-    Until the contract lands (``Model.loops``, CONTRACT.md): computed here from the public
-    ``Model.controllers`` and ``Controller.weights``.  A name is the controller's label
-    (``'dp'``, ``'aoa'``, ``'heave'``), numbered (``'dp 2'``) where labels repeat.
+    Until the contract lands (``loops``, CONTRACT.md) a model without that member gets
+    the same from the public ``Model.controllers`` and ``Controller.weights``: a name is
+    the controller's label (``'dp'``, ``'aoa'``, ``'heave'``), numbered (``'dp2'``) where
+    labels repeat.
     """
+    try:
+        return tuple(model.loops)
+    except AttributeError:  # until the contract lands
+        pass
     ctrls = model.controllers
     labels = [c.label for c in ctrls]
     out = []
     for i, c in enumerate(ctrls):
-        name = (
-            c.label if labels.count(c.label) == 1 else f"{c.label} {labels[: i + 1].count(c.label)}"
-        )
+        name = c.label if labels.count(c.label) == 1 else f"{c.label}{i + 1}"
+        sensor = c.signals[0] if len(c.signals) == 1 else tuple(c.signals)
         flaps = tuple(int(j) for j in np.flatnonzero(c.weights(model.nf)))
-        out.append(Loop(name, tuple(c.signals), flaps))
+        out.append(Loop(name, sensor, flaps))
     return tuple(out)
 
 
 @dataclass(frozen=True)
 class Loop:
-    """One built-in controller's loop: its ``name``, the ``sensor`` signals it reads and
-    the flap modes it drives (until the contract's ``Loop`` lands, CONTRACT.md)."""
+    """One built-in controller's loop: its ``name``, the ``sensor`` signal(s) it reads and
+    the flap modes it drives (until the contract's ``Loop`` lands, CONTRACT.md; then this
+    is that record)."""
 
     name: str
     sensor: tuple
@@ -141,8 +146,8 @@ def loop_index(model, loop) -> int:
             f"{label!r} has {len(loops)} loops {names}: pass loop= one of them (its index "
             "or name), or use gain_scaling_locus for all gains scaled together"
         )
-    if isinstance(loop, Loop):
-        loop = loop.name
+    if not isinstance(loop, (str, int, np.integer)) and loop in loops:
+        return loops.index(loop)  # a Loop record
     if isinstance(loop, (int, np.integer)) and not isinstance(loop, bool):
         if 0 <= loop < len(loops):
             return int(loop)
@@ -162,14 +167,18 @@ def _state_columns(model) -> list:
 
 
 def _open_loop(model, U, index, close_others=True) -> ct.StateSpace:
-    """The loop transfer ``G = -K_i P_i`` of controller ``index`` at ``U`` (module notes).
+    """The loop transfer ``G = -K_i P_i`` of loop ``index`` at ``U``: ``model.open_loop``.
 
-    Until the contract lands (``Model.open_loop``, CONTRACT.md): computed here from the
-    public ``descriptor`` and ``rows``.  ``P_i`` runs from the controller's command
+    Until the contract lands (``open_loop``, CONTRACT.md) a model without that member
+    gets it computed here (module notes) from the public ``descriptor`` and ``rows``.  ``P_i`` runs from the controller's command
     ``β_set`` (entering mode ``j`` with its weight ``w_j``, as ``β_off,j`` does) to its
     sensor signals, with the other controllers closed (``close_others``) or removed;
     ``K_i`` is its gain row.
     """
+    try:
+        return model.open_loop(U, index, close_others)
+    except AttributeError:  # until the contract lands
+        pass
     ctrls = model.controllers
     ci = ctrls[index]
     others = tuple(c for i, c in enumerate(ctrls) if i != index) if close_others else ()

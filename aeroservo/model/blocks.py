@@ -312,9 +312,13 @@ def _sensor_blocks(model, U, plan, sensors):
 def _sensor_columns(model) -> dict:
     """Basis column of each displacement and velocity sensor (``y``, ``y_dot``, ...).
 
-    Until the contract lands (the public ``Model.sensor_columns``, CONTRACT.md): computed
+    The public ``Model.sensor_columns``; until the contract lands (CONTRACT.md) computed
     here from the public ``basis`` and ``dof_names``.
     """
+    try:
+        return dict(model.sensor_columns)
+    except AttributeError:  # until the contract lands
+        pass
     B = model.basis
     out = {d: B.q.start + i for i, d in enumerate(model.dof_names)}
     out.update({f"{d}_dot": B.qd.start + i for i, d in enumerate(model.dof_names)})
