@@ -46,6 +46,7 @@ import numpy as np
 
 from .._checks import check_int, check_positive, check_scalar, check_speed
 from ..errors import DegenerateModelWarning
+from ..model.descriptor import Model
 from ..model.diagnostics import warn_degeneracies
 from . import loci
 from .continuation import DEFAULT_N
@@ -114,7 +115,8 @@ class UltimateGain:
     U : float
         Flow speed [m/s].
     t_half : float
-        Actuator half time [s] of the loop's flap mode (the largest of its modes).
+        Actuator half time [s] of the loop's flap mode (the largest of its modes); NaN for
+        a model other than the package's section.
     k_u : float
         Ultimate gain as a multiplier of the model's gains.
     omega_u : float
@@ -124,7 +126,8 @@ class UltimateGain:
     mode : str
         Dominant degree of freedom of the crossing pole.
     reference : dict
-        The model's gains (``k = 1``), e.g. ``{'A_dp': 0.13}``.
+        The model's gains (``k = 1``), e.g. ``{'A_dp': 0.13}``; ``{'k': 1.0}`` for a model
+        other than the package's section (its loop's gain multiplier).
     margin_k_u, margin_omega_u : float
         python-control's gain margin and phase-crossover frequency of the loop (cross-check).
     singular_gain : float or None
@@ -179,8 +182,10 @@ def ultimate_gain(model, U, k_max=100.0, n=2001, *, loop=None) -> UltimateGain:
 
     Parameters
     ----------
-    model : Model
-        With a controller (its gains are ``k = 1``).
+    model : Model or any model with loops
+        With a controller (its gains are ``k = 1``); or any model of the contract with
+        ``loops`` and ``open_loop`` (then without the section's degeneracy diagnostics and
+        descriptor check).
     U : float
         Flow speed [m/s].
     k_max : float
@@ -211,10 +216,10 @@ def ultimate_gain(model, U, k_max=100.0, n=2001, *, loop=None) -> UltimateGain:
     check_scalar("k_max", k_max)
     check_positive("k_max", k_max)
     n = check_int("n", n, minimum=3)
-    if not model.controllers:
-        raise ValueError(f"{model.label!r} has no controller: no ultimate gain")
     i = loci.loop_index(model, loop)
-    warn_degeneracies(model, U, stacklevel=2)
+    section = isinstance(model, Model)  # the package's section: gains, lags, diagnostics
+    if section:
+        warn_degeneracies(model, U, stacklevel=2)
     G = loci.loop_transfer(model, U, loop=i)
     res = loci.gain_continuation(G, k_max, n, model=model, U=U)
     if not res.stable_at_start:
@@ -232,7 +237,7 @@ def ultimate_gain(model, U, k_max=100.0, n=2001, *, loop=None) -> UltimateGain:
         gm, _, wpc, _ = ct.margin(G)
     d = float(np.asarray(G.D)[0, 0])
     k_s = -1.0 / d if d != 0 and -1.0 / d > 0 else None
-    if first.kind != "singular":
+    if section and first.kind != "singular":
         lam = eigenvalues(_scaled(model, i, first.k), U)[0]
         lam = lam[np.isfinite(lam)]
         top = float(lam.real.max()) if lam.size else math.inf
@@ -245,17 +250,21 @@ def ultimate_gain(model, U, k_max=100.0, n=2001, *, loop=None) -> UltimateGain:
                 DegenerateModelWarning,
                 stacklevel=2,
             )
-    ctrl = model.controllers[i]
-    th = [model.t_halves[j] for j in np.flatnonzero(ctrl.weights(model.nf))]
+    if section:
+        ctrl = model.controllers[i]
+        th = max(model.t_halves[j] for j in np.flatnonzero(ctrl.weights(model.nf)))
+        reference = ctrl.gain_fields()
+    else:  # another model's loop: its gain multiplier is the gain
+        th, reference = math.nan, {"k": 1.0}
     return UltimateGain(
         loci.loop_label(model, i),
         float(U),
-        float(max(th)),
+        float(th),
         first.k,
         first.frequency,
         first.kind,
         first.mode,
-        ctrl.gain_fields(),
+        reference,
         float(gm),
         float(wpc),
         k_s,
