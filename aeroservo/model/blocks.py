@@ -131,7 +131,7 @@ def blocks(model, U, sensors=None) -> dict:
     """
     plan = _check(model, sensors)
     U, r = _one(model, U)
-    Bs, nq, nz = model.basis, model.nq, model.nz
+    Bs, nq = model.basis, model.nq
     q, qd, qdd = _names(model), _names(model, "_dot"), _names(model, "_ddot")
     load_names = ["L", "M"] + (["GF"] if nq == 3 else [f"GF{j + 1}" for j in range(nq - 2)])
     reduced = [f"{n}_r" for n in load_names]
@@ -169,25 +169,8 @@ def blocks(model, U, sensors=None) -> dict:
     )
 
     # Aerodynamics: wake lag states driven by the 3/4-chord downwash; reduced loads.
-    ucols = list(range(Bs.q.start, Bs.q.stop)) + list(range(Bs.qd.start, Bs.qd.stop))
-    ucols.append(Bs.wg)
-    zcols = list(range(Bs.z.start, Bs.z.stop))
+    out["aerodynamics"] = _aerodynamics_block(model, U, r, q + qd, reduced)
     F = r["F"]
-    Y = np.vstack([F, r["w34"], r["w_eff"]])
-    rate = (U / model.section.b) * np.asarray(model.indicial.b)
-    Zr = (rate * np.asarray(model.indicial.A))[:, None] * r["w34"][None, :]
-    Zr[:, Bs.z] -= np.diag(rate)
-    zn = [f"z{i + 1}" for i in range(nz)]
-    out["aerodynamics"] = ct.ss(
-        Zr[:, zcols].reshape(nz, nz),
-        Zr[:, ucols].reshape(nz, len(ucols)),
-        np.vstack([Y[:, zcols].reshape(Y.shape[0], nz), np.eye(nz)]),
-        np.vstack([Y[:, ucols], np.zeros((nz, len(ucols)))]),
-        name="aerodynamics",
-        inputs=q + qd + ["w_g"],
-        outputs=reduced + ["w34", "w_eff"] + zn,
-        states=zn,
-    )
 
     # Total loads: reduced loads plus the apparent-mass terms.
     out["loads"] = ct.ss(
@@ -202,6 +185,41 @@ def blocks(model, U, sensors=None) -> dict:
 
     for key, blk in _sensor_blocks(model, U, plan, sensors).items():
         out[key] = blk
+    ctrls = model.controllers
+    out.update(_controller_blocks(model, U, plan))
+    if flap_in:
+        out["actuator"] = _actuator(model, with_set=bool(ctrls))
+    return out
+
+
+def _aerodynamics_block(model, U, r, motion, reduced):
+    """Wake lag states ``z`` driven by ``w_3/4``; outputs the reduced loads, ``w34``,
+    ``w_eff`` and ``z`` (docs/theory.md §8.1)."""
+    Bs, nz = model.basis, model.nz
+    ucols = list(range(Bs.q.start, Bs.q.stop)) + list(range(Bs.qd.start, Bs.qd.stop))
+    ucols.append(Bs.wg)
+    zcols = list(range(Bs.z.start, Bs.z.stop))
+    Y = np.vstack([r["F"], r["w34"], r["w_eff"]])
+    rate = (U / model.section.b) * np.asarray(model.indicial.b)
+    Zr = (rate * np.asarray(model.indicial.A))[:, None] * r["w34"][None, :]
+    Zr[:, Bs.z] -= np.diag(rate)
+    zn = [f"z{i + 1}" for i in range(nz)]
+    return ct.ss(
+        Zr[:, zcols].reshape(nz, nz),
+        Zr[:, ucols].reshape(nz, len(ucols)),
+        np.vstack([Y[:, zcols].reshape(Y.shape[0], nz), np.eye(nz)]),
+        np.vstack([Y[:, ucols], np.zeros((nz, len(ucols)))]),
+        name="aerodynamics",
+        inputs=motion + ["w_g"],
+        outputs=reduced + ["w34", "w_eff"] + zn,
+        states=zn,
+    )
+
+
+def _controller_blocks(model, U, plan) -> dict:
+    """The static gain blocks of the built-in controllers: ``'controller'`` for one, or
+    ``'controller1'``, .. and the summing junction ``'beta_set_sum'`` for several."""
+    out = {}
     ctrls = model.controllers
     if len(ctrls) == 1:
         ctrl = ctrls[0]
@@ -247,8 +265,6 @@ def blocks(model, U, sensors=None) -> dict:
             inputs=shares,
             outputs=vector_names("beta_set", model.nf),
         )
-    if flap_in:
-        out["actuator"] = _actuator(model, with_set=bool(ctrls))
     return out
 
 
