@@ -217,3 +217,24 @@ def test_exact_C_with_controllers_is_the_limit_of_high_order_lag_fits():
         errs.append(max(abs(a / b - 1) for a, b in zip(flutter, ref)))
         assert div == pytest.approx(list(exact.divergence), rel=1e-9)  # C(0) = 1 for all
     assert errs[0] > errs[1] > errs[2] and errs[2] < 5e-5
+
+
+def test_neutral_points_of_any_model_from_its_frequency_matrix():
+    """The solution for any model of the contract: sweep starts polished on D(s; U0). With
+    the exact C(k) it reproduces the fixed-k solution of frequency_flutter (another route
+    to the same roots) to 1e-9; with the model's own rational C(k) the sweep itself."""
+    from aeroservo.analysis.frequency import neutral_points
+    from aeroservo.model.frequency_form import section_frequency_matrix
+
+    m = _two_flap_file()
+    exact = frequency_flutter(m, k_range=(0.01, 100.0), n_k=1000, U_max=300.0)
+    got = neutral_points(m, (1.0, 300.0), matrix=lambda U, s: section_frequency_matrix(m, U, s))
+    assert [p.U for p in got.points] == pytest.approx([p.U for p in exact.points], rel=1e-9)
+    assert [p.omega for p in got.points] == pytest.approx([p.omega for p in exact.points], rel=1e-9)
+    assert got.divergence == pytest.approx(exact.divergence, rel=1e-9)
+    own = neutral_points(
+        m, (1.0, 300.0), matrix=lambda U, s: section_frequency_matrix(m, U, s, C=m.indicial)
+    )
+    flutter, div = _sweep_limits(m, 300.0)
+    assert [p.U for p in own.points] == pytest.approx(flutter, rel=1e-9)
+    assert list(own.divergence) == pytest.approx(div, rel=1e-9)

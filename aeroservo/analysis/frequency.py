@@ -43,6 +43,7 @@ __all__ = [
     "NeutralPoint",
     "FrequencyFlutterResult",
     "frequency_flutter",
+    "neutral_points",
 ]
 
 
@@ -98,39 +99,47 @@ def _roots(form, k, C, sigma):
     return _polyeig(form.polynomial(k, C)[1], sigma)
 
 
-def _nearest_zero(form, U, omega, C, target=0.0):
-    """The eigenvalue of ``D(iω; U0)`` nearest ``target``."""
-    mu = np.linalg.eigvals(form.matrix(U, 1j * omega, C))
-    return mu[np.argmin(np.abs(mu - target))]
+def _scaled_det(matrix, U, omega):
+    """``det(L D(iω; U0) R)`` with fixed diagonal ``L, R`` equilibrating ``D`` at the
+    start (the states mix metres, radians and flap units): same zeros as ``det D``,
+    analytic in ``(U0, ω)`` and of order one near them."""
+    D0 = matrix(U, 1j * omega)
+    L = 1.0 / np.linalg.norm(D0, axis=1)
+    R = 1.0 / np.linalg.norm(L[:, None] * D0, axis=0)
+
+    def f(u, w):
+        return np.linalg.det(L[:, None] * matrix(u, 1j * w) * R[None, :])
+
+    return f
 
 
-def _polish(form, U, omega, C, max_iter=8):
-    """Newton's method on ``μ(U0, ω) = 0``, ``μ`` the eigenvalue of ``D(iω; U0)`` nearest
-    zero (two real equations, two real unknowns; central differences for the Jacobian):
-    the neutral point to the rounding of ``D`` itself, which the fixed-k polynomial roots
-    (a linearization whose terms cancel at high ``k``) do not reach."""
-    U0, omega0 = U, omega
-    for _ in range(max_iter):
-        mu = _nearest_zero(form, U, omega, C)
+def _polish(matrix, U, omega, max_iter=8, max_step=1e-3, max_move=1e-3):
+    """Newton's method on ``det(L D(iω; U0) R) = 0`` (:func:`_scaled_det`; two real
+    equations, two real unknowns, central differences for the Jacobian): the neutral
+    point to the rounding of ``D`` itself, which the fixed-k polynomial roots (a
+    linearization whose terms cancel at high ``k``) do not reach.  Steps are damped to
+    ``max_step`` (relative); the start is kept where the result moved by more than
+    ``max_move`` or ``|det|`` did not decrease."""
+    f = _scaled_det(matrix, U, omega)
+    U0, omega0, f0 = U, omega, abs(f(U, omega))
+    for _ in range(int(max_iter)):
+        mu = f(U, omega)
         hU, hw = 1e-6 * U, 1e-6 * omega
-        dU = (
-            _nearest_zero(form, U + hU, omega, C, mu) - _nearest_zero(form, U - hU, omega, C, mu)
-        ) / (2 * hU)
-        dw = (
-            _nearest_zero(form, U, omega + hw, C, mu) - _nearest_zero(form, U, omega - hw, C, mu)
-        ) / (2 * hw)
+        dU = (f(U + hU, omega) - f(U - hU, omega)) / (2 * hU)
+        dw = (f(U, omega + hw) - f(U, omega - hw)) / (2 * hw)
         J = np.array([[dU.real, dw.real], [dU.imag, dw.imag]])
         try:
             step = np.linalg.solve(J, [-mu.real, -mu.imag])
         except np.linalg.LinAlgError:
             break
-        if not (abs(step[0]) < 1e-3 * U and abs(step[1]) < 1e-3 * omega):
-            break  # not converging to this point: keep the polynomial root
+        big = max(abs(step[0]) / (max_step * U), abs(step[1]) / (max_step * omega))
+        if big > 1.0:
+            step = step / big  # damped: at most max_step (relative) per step
         U, omega = U + step[0], omega + step[1]
         if abs(step[0]) <= 1e-15 * U and abs(step[1]) <= 1e-15 * omega:
             break
-    moved = abs(U - U0) > 1e-3 * U0 or abs(omega - omega0) > 1e-3 * omega0
-    if moved or abs(_nearest_zero(form, U, omega, C)) > abs(_nearest_zero(form, U0, omega0, C)):
+    moved = abs(U - U0) > max_move * U0 or abs(omega - omega0) > max_move * omega0
+    if moved or not abs(f(U, omega)) <= f0:
         return U0, omega0  # Newton left the root it started from
     return U, omega
 
@@ -282,7 +291,7 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
             p, v = pick(kf)
             if not p.imag > 0:
                 continue  # the branch picked at kf is not the upper one
-            U, omega = _polish(form, p.imag * b / kf, p.imag, C)
+            U, omega = _polish(lambda U, s: form.matrix(U, s, C), p.imag * b / kf, p.imag)
             kf = omega * b / U
             if U_max is not None and U > U_max:
                 continue
@@ -292,3 +301,71 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
     return FrequencyFlutterResult(
         model.label, tuple(points), tuple(model.dof_names), _divergence(form, U_max)
     )
+
+
+def neutral_points(model, U_range=(1.0, 300.0), n=300, *, matrix=None, U_max=None):
+    """Flutter and divergence of any model from its exact frequency matrix ``D(s; U)``.
+
+    The speed sweep of the model's state-space form (:func:`aeroservo.analysis.stability.
+    stability`) gives the starts: each flutter crossing ``(U, ω)`` is polished by Newton's
+    method on the eigenvalue of ``D(iω; U)`` nearest zero, each divergence crossing by
+    Brent's method on the smallest eigenvalue of the real ``D(0; U)``.  The answers are
+    the roots of ``D`` (its aerodynamics, e.g. Theodorsen's exact ``C(k)``); the state
+    space only has to be close enough to start from.
+
+    Parameters
+    ----------
+    model : object
+        Any model of the contract (CONTRACT.md) with ``frequency_matrix(U, s)``.
+    U_range : (float, float)
+        Speeds of the sweep [m/s].
+    n : int
+        Starting grid of the sweep.
+    matrix : callable, optional
+        ``matrix(U, s) -> D`` instead of ``model.frequency_matrix``.
+    U_max : float, optional
+        Drop points faster than this.
+
+    Returns
+    -------
+    FrequencyFlutterResult
+        ``k`` is ``NaN`` (a reduced frequency needs a chord; the model has none in the
+        contract).
+    """
+    from .stability import stability
+
+    matrix = model.frequency_matrix if matrix is None else matrix
+    res = stability(model, U_range, n)
+    points, div = [], []
+    for c in res.crossings:
+        if c.kind == "flutter" and c.frequency > 0:
+            U, omega = _polish(matrix, c.U, c.frequency, 30, 0.1, 0.5)
+            v = _null_vector(matrix(U, 1j * omega))
+            points.append(NeutralPoint(float(U), float(omega), float("nan"), v))
+        elif c.kind == "divergence":
+            div.append(_static_root(matrix, c.U))
+    points = [p for p in points if U_max is None or p.U <= U_max]
+    div = [u for u in div if U_max is None or u <= U_max]
+    points.sort(key=lambda q: q.U)
+    return FrequencyFlutterResult(
+        model.label, tuple(points), tuple(model.dof_names), tuple(sorted(div))
+    )
+
+
+def _null_vector(D):
+    """The right singular vector of the smallest singular value, largest entry 1."""
+    v = np.linalg.svd(D)[2][-1].conj()
+    return v / v[np.argmax(np.abs(v))]
+
+
+def _static_root(matrix, U):
+    """The speed near ``U`` where ``det D(0; U) = 0`` (real: Brent's method on the
+    determinant, bracketed within 1e-2 of ``U``); ``U`` if no sign change brackets it."""
+
+    def det(u):
+        return float(np.linalg.det(np.real(matrix(u, 0.0))))
+
+    lo, hi = U * (1 - 1e-2), U * (1 + 1e-2)
+    if not det(lo) * det(hi) < 0:
+        return float(U)
+    return float(brentq(det, lo, hi, xtol=1e-14 * U, rtol=4 * np.finfo(float).eps))
