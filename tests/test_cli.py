@@ -153,7 +153,7 @@ def test_locus_march_sweep_tune_sensor_on_files(tmp_path, capsys):
         )
         == 0
     )
-    assert sw.read_text().startswith("# aeroservo sweep")
+    assert sw.read_text().startswith("controller.A_dp,configuration")
     assert main(["tune", dp, "--rule", "P", "--json", str(tmp_path / "t.json")]) == 0
     assert main(["sensor", dp, "--json", str(tmp_path / "p.json")]) == 0
     eps = json.loads((tmp_path / "p.json").read_text())["eps"]
@@ -171,17 +171,17 @@ def test_commands_on_a_file_with_two_flap_modes(tmp_path, capsys):
     two = example_path("two_flap_modes")
     model = load_case(two).model
     # the sensor point of the chosen mode (plumbing: the library's answer for that mode)
-    assert main(["sensor", two, "--mode", "1", "--json", str(tmp_path / "p.json")]) == 0
+    assert main(["sensor", two, "--mode", "2", "--json", str(tmp_path / "p.json")]) == 0
     got = json.loads((tmp_path / "p.json").read_text())
-    assert got["mode"] == 1 and got["eps"] == constant_pressure_point(model.flap.modes[1]).eps
+    assert got["mode"] == 2 and got["eps"] == constant_pressure_point(model.flap.modes[1]).eps
     capsys.readouterr()
     assert main(["sensor", two]) == 2  # which mode?
-    assert "--mode 0..1" in capsys.readouterr().err
-    assert main(["sensor", two, "--mode", "2"]) == 2
+    assert "--mode 1..2" in capsys.readouterr().err
+    assert main(["sensor", two, "--mode", "3"]) == 2
     # one mode's frequency swept, by the file key of the second [[flap]] table: the middle
     # value is the file's own 80 Hz, so its limit is the stability command's
     sw = tmp_path / "s.json"
-    argv = ["sweep", two, "--param", "flap[1].f_fl_Hz", "--values", "60:100:3", "--json", str(sw)]
+    argv = ["sweep", two, "--param", "flap[2].f_fl_Hz", "--values", "60:100:3", "--json", str(sw)]
     assert main(argv) == 0
     data = json.loads(sw.read_text())
     from aeroservo import stability
@@ -214,7 +214,7 @@ def test_ctrl_c_ends_with_130_and_leaves_no_file(tmp_path, delay):
     out = tmp_path / "r.json"
     env = dict(os.environ, PYTHONPATH=root)
     proc = subprocess.Popen(
-        [sys.executable, "-m", "aeroservo", "stability", REF, "-n", "200000", "--json", str(out)],
+        [sys.executable, "-m", "aeroservo", "stability", REF, "-n", "100000", "--json", str(out)],
         cwd=root,
         env=env,
         stdout=subprocess.PIPE,

@@ -1,4 +1,4 @@
-"""Command line: ``aeroservo init | stability | locus | march | sweep | tune | validate | study``.
+"""Command line of aeroservo: one subcommand per analysis of a section file.
 
 Every subcommand is registered here, from one table (:data:`SUBCOMMANDS`).  Registering
 imports nothing heavy (no numpy, nothing of the paper): each subcommand's module under
@@ -11,12 +11,15 @@ matplotlib unless it draws.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import re
 import signal
 import sys
 import warnings
 
 from .._version import __version__
+from ._common import clean as _clean
 
 __all__ = ["main", "build_parser", "SUBCOMMANDS"]
 
@@ -35,23 +38,72 @@ SUBCOMMANDS = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """An argument parser whose usage errors are one line (status 2)."""
+    """An argument parser whose usage errors are one line (status 2).
+
+    It records the options that take one value (:attr:`value_options`), so that a value
+    that looks like a negative number or a range (``--values -0.5:0:3``) is read as the
+    option's value and not as an unknown option (:func:`_join_negative_values`).
+    """
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.value_options = set()
+
+    def add_argument(self, *names, **kw):
+        action = super().add_argument(*names, **kw)
+        if action.option_strings and action.nargs is None:
+            self.value_options.update(action.option_strings)
+        return action
 
     def error(self, message):
-        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
+        message = " ".join(_clean(message).split())
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} -h)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``aeroservo`` argument parser with every subcommand."""
-    parser = _Parser(prog="aeroservo", description=__doc__.split("\n")[0])
+    parser = _Parser(
+        prog="aeroservo",
+        description=__doc__.split("\n")[0],
+        epilog="subcommands: "
+        + ", ".join(SUBCOMMANDS)
+        + ". Flap modes are counted from 1 everywhere (flap1 is the first [[flap]] table).",
+    )
     parser.add_argument("--version", action="version", version=f"aeroservo {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
+    parser.subcommands = {}
     for name, (module, help_) in SUBCOMMANDS.items():
         mod = importlib.import_module(f"{__name__}.{module}")
         p = sub.add_parser(name, help=help_, description=getattr(mod, "DESCRIPTION", help_))
         mod.add_arguments(p)
         p.set_defaults(func=mod.run)
+        parser.subcommands[name] = p
     return parser
+
+
+#: A value argparse would take for an option: a negative number, a range ``-0.5:0:3``, a
+#: list ``-1,2`` (``-inf``/``-nan`` too: they are then refused by the option's own check).
+_NEGATIVE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+def _join_negative_values(parser, argv) -> list:
+    """``argv`` with ``--opt -0.5:0:3`` written ``--opt=-0.5:0:3`` for the options of the
+    chosen subcommand that take a value (argparse reads a leading ``-`` as an option)."""
+    argv = list(argv)
+    first = next((a for a in argv if not a.startswith("-")), None)
+    sub = parser.subcommands.get(first)
+    if sub is None:
+        return argv
+    out, i = [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a in sub.value_options and i + 1 < len(argv) and _NEGATIVE.match(argv[i + 1]):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(a)
+            i += 1
+    return out
 
 
 def main(argv=None) -> int:
@@ -101,19 +153,20 @@ def _interrupted():
 
 def _main(argv, interrupted):
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_join_negative_values(parser, argv))
     except KeyboardInterrupt:
         return _interrupted()
     try:
-        return args.func(args)
+        with _data_to_stdout(args):
+            return args.func(args)
     except KeyboardInterrupt:
         return _interrupted()
     except (ValueError, TypeError) as exc:  # bad input: one clear line, no traceback
         if interrupted:
             return _interrupted()
-        msg = " ".join(str(exc).split())
-        print(f"aeroservo: error: {msg}", file=sys.stderr)
+        print(f"aeroservo: error: {' '.join(_clean(exc).split())}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader went away (``| head``): stop quietly
         import os
@@ -123,5 +176,17 @@ def _main(argv, interrupted):
     except (ImportError, OSError) as exc:  # a missing dependency, a refusal of the system
         if interrupted:  # Ctrl-C inside an extension's import or a system call
             return _interrupted()
-        print(f"aeroservo: error: {exc}", file=sys.stderr)
+        print(f"aeroservo: error: {' '.join(_clean(exc).split())}", file=sys.stderr)
         return 1
+
+
+@contextlib.contextmanager
+def _data_to_stdout(args):
+    """With ``--json -`` or ``--csv -`` the data alone goes to standard output and the
+    tables and messages to standard error (``args.data_stream`` is standard output)."""
+    if "-" not in (getattr(args, "json", None), getattr(args, "csv", None)):
+        yield
+        return
+    args.data_stream = sys.stdout
+    with contextlib.redirect_stdout(sys.stderr):
+        yield

@@ -13,8 +13,11 @@ one run are written under temporary names and renamed into place together at the
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import os
+import re
+import sys
 
 #: :data:`aeroservo.paper.reference.CONFIGURATIONS`, for ``--config`` (no numerics loaded).
 CONFIGURATIONS = ("rigid", "flap", "heave", "aoa_le", "aoa_34", "dp_029", "dp_08")
@@ -52,6 +55,29 @@ def nonnegative_arg(text):
     return _number_arg(text, lambda v: v >= 0, ">= 0")
 
 
+#: Largest starting grid of ``-n`` (the answer does not depend on it; beyond this the
+#: eigenvalue arrays alone take gigabytes).
+MAX_GRID = 100_000
+
+
+def count_arg(minimum, maximum, what):
+    """argparse type: an integer in ``[minimum, maximum]`` (``what`` it counts)."""
+    import argparse
+
+    def parse(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+        if not minimum <= v <= maximum:
+            raise argparse.ArgumentTypeError(
+                f"must be an integer from {minimum} to {maximum:,} ({what}), got {text}"
+            )
+        return v
+
+    return parse
+
+
 def add_file_argument(p, required=True):
     """The section file (TOML) of a subcommand."""
     p.add_argument(
@@ -76,47 +102,115 @@ def add_output_arguments(p, *, plot=True, tables=True):
         p.add_argument("--csv", metavar="FILE", help="write the result table as CSV")
 
 
+def clean(text) -> str:
+    """``text`` for one line of output: control characters (a newline in a label) shown
+    escaped, numpy scalars as numbers (``0.3``, not ``np.float64(0.3)``)."""
+    text = re.sub(r"np\.(?:float|int|uint|complex)\d*\(([^()]*)\)", r"\1", str(text))
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+_clean = clean
+
+
+#: The option value naming standard output (``--json -``, ``--csv -``).
+STDOUT = "-"
+
+
 def _check_path(option, path, suffixes=None, default_suffix=None):
+    """``path`` checked as the file an option writes (a ValueError naming ``option``)."""
     if path is None:
         return None
-    if not isinstance(path, str) or not path.strip():
-        raise ValueError(f"{option} needs a file name, got {path!r}")
+    if not isinstance(path, str) or not path.strip() or "\0" in path:
+        raise ValueError(f"{option} needs a file name, got {_clean(repr(path))}")
+    shown = _clean(repr(path))
+    if path.endswith(("/", os.sep)) or os.path.isdir(path):
+        raise ValueError(f"{option} {shown} is a directory, not a file; name a file in it")
+    if os.path.exists(path) and not os.path.isfile(path):
+        raise ValueError(
+            f"{option} {shown} is not a regular file (a device or a pipe); name a file"
+            + (", or - for standard output" if suffixes is None else "")
+        )
     root, ext = os.path.splitext(path)
     if suffixes is not None:
         if not ext:
             path = path + default_suffix
         elif ext.lower() not in suffixes:
             raise ValueError(
-                f"{option} {path!r}: unknown figure format {ext!r}; use one of "
+                f"{option} {shown}: unknown figure format {ext!r}; use one of "
                 + ", ".join(suffixes)
             )
+        if os.path.isdir(path) or (os.path.exists(path) and not os.path.isfile(path)):
+            raise ValueError(f"{option} {shown}: {path!r} is not a regular file")
     folder = os.path.dirname(os.path.abspath(path))
-    if os.path.isdir(path):
-        raise ValueError(f"{option} {path!r} is a directory, not a file")
     if not os.path.isdir(folder):
-        raise ValueError(f"{option} {path!r}: directory {folder!r} does not exist")
+        raise ValueError(f"{option} {shown}: directory {folder!r} does not exist")
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise ValueError(f"{option} {path!r}: directory {folder!r} is not writable")
+        raise ValueError(f"{option} {shown}: directory {folder!r} is not writable")
     if os.path.exists(path) and not os.access(path, os.W_OK):
-        raise ValueError(f"{option} {path!r}: the file exists and is not writable")
+        raise ValueError(f"{option} {shown}: the file exists and is not writable")
+    _probe(option, shown, path)
     return path
 
 
-def check_outputs(args) -> dict:
+def _probe(option, shown, path):
+    """Create and remove the temporary file the output will be written to: a folder that
+    refuses files (``/proc``, a read-only mount, even for root) is found before computing."""
+    from .._io import temporary_beside
+
+    try:
+        tmp = temporary_beside(path)
+    except OSError as exc:
+        folder = os.path.dirname(os.path.abspath(path))
+        raise ValueError(
+            f"{option} {shown}: cannot create a file in {folder!r} ({exc.strerror or exc})"
+        ) from None
+    with contextlib.suppress(OSError):
+        os.remove(tmp)
+
+
+def _same_file(a, b) -> bool:
+    """Whether paths ``a`` and ``b`` name one file (``./x``, ``../d/../d/x``, symlinks,
+    hard links)."""
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return False
+
+
+def check_outputs(args, inputs=()) -> dict:
     """``{kind: checked path}`` for ``--plot``, ``--json``, ``--csv`` (before computing).
 
-    A figure name without suffix gets ``.png``; an empty name, a missing or unwritable
-    directory, or two outputs on one file are a :class:`ValueError` (one line).
+    A figure name without suffix gets ``.png``; ``-`` for ``--json`` or ``--csv`` is
+    standard output.  An empty name, a directory, a device, a missing or unwritable
+    directory, two outputs on one file, or an output on one of the ``inputs`` (the files
+    the run reads, compared as resolved paths) are a :class:`ValueError` (one line).
     """
     out = {}
     if getattr(args, "plot", None) is not None:
+        if args.plot == STDOUT:
+            raise ValueError("--plot -: a figure is not written to standard output; name a file")
         out["plot"] = _check_path("--plot", args.plot, FIGURE_SUFFIXES, ".png")
     for kind in ("json", "csv"):
-        if getattr(args, kind, None) is not None:
-            out[kind] = _check_path(f"--{kind}", getattr(args, kind))
-    paths = [os.path.abspath(p) for p in out.values()]
-    if len(set(paths)) != len(paths):
-        raise ValueError("--plot, --json and --csv must name different files")
+        value = getattr(args, kind, None)
+        if value == STDOUT:
+            out[kind] = STDOUT
+        elif value is not None:
+            out[kind] = _check_path(f"--{kind}", value)
+    if list(out.values()).count(STDOUT) > 1:
+        raise ValueError("--json - and --csv -: only one output can go to standard output")
+    files = [(k, p) for k, p in out.items() if p != STDOUT]
+    for i, (kind, path) in enumerate(files):
+        for source in inputs:
+            if source is not None and _same_file(path, source):
+                raise ValueError(
+                    f"--{kind} {_clean(repr(path))} is the input file {_clean(repr(source))}: "
+                    "the run would overwrite what it reads; name another file"
+                )
+        for other, p in files[:i]:
+            if _same_file(path, p):
+                raise ValueError(f"--{other} and --{kind} must name different files")
     return out
 
 
@@ -125,17 +219,26 @@ class Outputs:
 
     ``add(path, writer)`` registers ``writer(tmp_path)``; :meth:`commit` runs every writer
     and renames the files only if all succeeded (on any exception, Ctrl-C included, the
-    temporary files are removed and nothing is left behind).
+    temporary files are removed and nothing is left behind).  Text for the path ``-`` goes
+    to ``stream`` (standard output) after the files are in place.
     """
 
-    def __init__(self):
+    def __init__(self, stream=None):
         self._items = []
+        self._texts = []
+        self._stream = stream
 
     def add(self, path, writer):
+        if path == STDOUT:
+            raise ValueError("this output cannot go to standard output")
         if path is not None:
             self._items.append((path, writer))
 
     def add_text(self, path, text):
+        if path == STDOUT:
+            self._texts.append(text)
+            return
+
         def write(tmp):
             with open(tmp, "w", encoding="utf-8", newline="") as fh:
                 fh.write(text)
@@ -143,17 +246,21 @@ class Outputs:
         self.add(path, write)
 
     def commit(self) -> list:
-        """Write everything; return the paths written."""
-        if not self._items:
-            return []
+        """Write everything; return the paths written (files, not standard output)."""
         from .._io import temporary_beside
 
         temps = []
         try:
             for path, writer in self._items:
-                tmp = temporary_beside(path)
+                try:
+                    tmp = temporary_beside(path)
+                except OSError as exc:  # the user's path, not the temporary one
+                    raise OSError(f"cannot write {path}: {exc.strerror or exc}") from None
                 temps.append(tmp)
-                writer(tmp)
+                try:
+                    writer(tmp)
+                except OSError as exc:
+                    raise OSError(f"cannot write {path}: {exc.strerror or exc}") from None
             for (path, _), tmp in zip(self._items, temps):
                 os.replace(tmp, path)
         except BaseException:
@@ -161,6 +268,10 @@ class Outputs:
                 with contextlib.suppress(OSError):
                     os.remove(tmp)
             raise
+        stream = self._stream if self._stream is not None else sys.stdout
+        for text in self._texts:
+            stream.write(text)
+            stream.flush()
         return [p for p, _ in self._items]
 
 
@@ -206,56 +317,81 @@ def load_file_case(path):
     return load_case(path)
 
 
-def stability_rows(results, labels=None) -> list:
-    """Long table of stability results: crossings, stable intervals, static limits."""
+@dataclasses.dataclass
+class Start:
+    """What a subcommand on a section file has before it computes (:func:`start`).
+
+    Attributes
+    ----------
+    outputs : dict
+        ``{kind: checked path}`` of ``--plot``, ``--json``, ``--csv`` (:func:`check_outputs`).
+    out : Outputs
+        The run's files, written together at the end.
+    case : Case or None
+        The section file's case (``None`` without FILE).
+    model : Model or None
+        Its model, with ``--t-half`` applied where the subcommand has it.
+    header : str
+        ``'FILE: label'``, one line.
+    """
+
+    outputs: dict
+    out: Outputs
+    case: object = None
+    model: object = None
+    header: str = ""
+
+
+def start(args) -> Start:
+    """The preamble of every subcommand on a section file, in this order, before computing:
+    the output paths (none may be the input), the file, ``--t-half``."""
+    file = getattr(args, "file", None)
+    outputs = check_outputs(args, inputs=[file] if file is not None else [])
+    run = Start(outputs, Outputs(getattr(args, "data_stream", None)))
+    if file is not None:
+        run.case = load_file_case(file)
+        run.model = run.case.model
+        if getattr(args, "t_half", None) is not None:
+            run.model = run.model.replace(t_half=args.t_half)
+        run.header = f"{_clean(file)}: {_clean(run.model.label)}"
+    return run
+
+
+def stability_rows(results, labels=None, extra=None) -> list:
+    """Long table of stability results: crossings, stable intervals, static limits.
+
+    ``extra`` (a dict) is put first in every row (a sweep's parameter value).
+    """
     labels = labels or {}
     rows = []
     for name, r in results.items():
-        lab = labels.get(name, name)
-        base = {"configuration": name, "label": lab}
+        base = dict(extra or {})
+        base.update(configuration=name, label=labels.get(name, name))
         for c in r.crossings:
-            rows.append(
-                dict(
-                    base,
-                    record="crossing",
-                    kind=c.kind,
-                    U_m_s=c.U,
-                    frequency_Hz=c.frequency_hz,
-                    mode=c.mode,
-                    direction=c.direction,
-                    resolved=c.resolved,
-                )
-            )
+            d = result_data(c)
+            rows.append(dict(base, record="crossing", **{k: d[k] for k in _CROSSING_ROW}))
         for iv in r.stable_intervals:
+            d = result_data(iv)
             rows.append(
                 dict(
                     base,
                     record="stable_interval",
-                    U_m_s=iv.lo,
-                    U_hi_m_s=iv.hi,
-                    lower_kind=iv.lower.kind if iv.lower else "sweep_end",
-                    upper_kind=iv.upper.kind if iv.upper else "sweep_end",
+                    U_m_s=d["lo_m_s"],
+                    U_hi_m_s=d["hi_m_s"],
+                    lower_kind=d["lower"]["kind"] if d["lower"] else "sweep_end",
+                    upper_kind=d["upper"]["kind"] if d["upper"] else "sweep_end",
                 )
             )
-        for kind, mode, lam in r.unstable_at_start:
-            rows.append(
-                dict(
-                    base,
-                    record="unstable_at_start",
-                    kind=kind,
-                    mode=mode,
-                    U_m_s=r.U_range[0],
-                    frequency_Hz=abs(lam.imag) / (2 * math.pi),
-                )
-            )
-        if r.divergence_static is not None:
-            rows.append(
-                dict(base, record="static_limit", kind="divergence", U_m_s=r.divergence_static)
-            )
-        if r.reversal is not None:
-            rows.append(dict(base, record="static_limit", kind="reversal", U_m_s=r.reversal))
+        for d in _unstable_at_start(r):
+            rows.append(dict(base, record="unstable_at_start", **d))
+        for kind, key in (("divergence", "divergence_static"), ("reversal", "reversal")):
+            value = getattr(r, key, None)
+            if value is not None:
+                rows.append(dict(base, record="static_limit", kind=kind, U_m_s=value))
     return rows
 
+
+_CROSSING_ROW = ("kind", "U_m_s", "frequency_Hz", "mode", "direction", "resolved")
 
 STABILITY_COLUMNS = (
     "configuration",
@@ -273,27 +409,56 @@ STABILITY_COLUMNS = (
 )
 
 
-def crossing_dict(c) -> dict:
-    """A speed crossing as JSON data, with the units in the keys."""
-    return {
-        "U_m_s": c.U,
-        "kind": c.kind,
-        "direction": c.direction,
-        "frequency_Hz": c.frequency / (2 * math.pi),
-        "mode": c.mode,
-        "eigenvalue": complex(c.eigenvalue),
-        "resolved": getattr(c, "resolved", True),
-    }
+def _unstable_at_start(r) -> list:
+    lo = r.U_range[0] if getattr(r, "U_range", None) else None
+    return [
+        {
+            "kind": kind,
+            "mode": mode,
+            "U_m_s": lo,
+            "frequency_Hz": abs(lam.imag) / (2 * math.pi),
+            "eigenvalue": complex(lam),
+        }
+        for kind, mode, lam in r.unstable_at_start
+    ]
 
 
-def interval_dict(iv) -> dict:
-    """A stable interval as JSON data (``None`` ends: the sweep's end)."""
-    return {
-        "lo_m_s": iv.lo,
-        "hi_m_s": iv.hi,
-        "lower": None if iv.lower is None else crossing_dict(iv.lower),
-        "upper": None if iv.upper is None else crossing_dict(iv.upper),
-    }
+def result_data(obj) -> dict:
+    """JSON data of a result, with the units in the keys: the one serializer of the CLI.
+
+    A :class:`~aeroservo.analysis.continuation.Crossing` (``U_m_s`` or ``k``, ``kind``,
+    ``direction``, ``frequency_Hz``, ``mode``, ``eigenvalue``, ``resolved``), a
+    :class:`~aeroservo.analysis.continuation.StableInterval` (``lo_m_s``, ``hi_m_s``,
+    ``lower``, ``upper``), or a stability result or sweep point (its crossings, intervals,
+    modes unstable at the start and limits; the eigenvalue arrays left out), each built
+    from the result's own ``to_dict()``.
+    """
+    if hasattr(obj, "kind") and hasattr(obj, "eigenvalue"):  # a crossing
+        d = obj.to_dict()
+        out = {"U_m_s" if d.get("parameter", "U") == "U" else "k": d["value"]}
+        out.update(kind=d["kind"], direction=d["direction"])
+        out["frequency_Hz"] = d["frequency"] / (2 * math.pi)
+        out.update(mode=d["mode"], eigenvalue=complex(obj.eigenvalue), resolved=d["resolved"])
+        return out
+    if hasattr(obj, "lo") and hasattr(obj, "hi"):  # a stable interval
+        return {
+            "lo_m_s": obj.lo,
+            "hi_m_s": obj.hi,
+            "lower": None if obj.lower is None else result_data(obj.lower),
+            "upper": None if obj.upper is None else result_data(obj.upper),
+        }
+    out = {}
+    if hasattr(obj, "U_range"):
+        out["U_range_m_s"] = list(obj.U_range)
+    out["crossings"] = [result_data(c) for c in obj.crossings]
+    out["stable_intervals"] = [result_data(iv) for iv in obj.stable_intervals]
+    out["unstable_at_start"] = [
+        {k: d[k] for k in ("kind", "mode", "eigenvalue")} for d in _unstable_at_start(obj)
+    ]
+    for key in ("flutter_speed", "divergence_speed", "divergence_static", "reversal"):
+        if hasattr(obj, key):
+            out[f"{key}_m_s" if key != "reversal" else "reversal_m_s"] = getattr(obj, key)
+    return out
 
 
 def stability_json(results, labels=None, **meta) -> dict:
@@ -301,21 +466,7 @@ def stability_json(results, labels=None, **meta) -> dict:
     labels = labels or {}
     out = dict(meta)
     out["results"] = {
-        name: {
-            "label": labels.get(name, name),
-            "U_range_m_s": list(r.U_range),
-            "crossings": [crossing_dict(c) for c in r.crossings],
-            "stable_intervals": [interval_dict(iv) for iv in r.stable_intervals],
-            "unstable_at_start": [
-                {"kind": k, "mode": m, "eigenvalue": complex(lam)}
-                for k, m, lam in r.unstable_at_start
-            ],
-            "flutter_speed_m_s": r.flutter_speed,
-            "divergence_speed_m_s": r.divergence_speed,
-            "divergence_static_m_s": r.divergence_static,
-            "reversal_m_s": r.reversal,
-        }
-        for name, r in results.items()
+        name: dict(label=labels.get(name, name), **result_data(r)) for name, r in results.items()
     }
     return out
 

@@ -24,62 +24,33 @@ def add_arguments(p):
 
 def run(args) -> int:
     """Run ``aeroservo locus``."""
-    import math
+    from ._common import csv_text, figure_writer, json_text, report, result_data, start
 
-    from ._common import (
-        Outputs,
-        check_outputs,
-        csv_text,
-        figure_writer,
-        json_text,
-        load_file_case,
-        report,
-    )
-
-    outputs = check_outputs(args)
-    model = load_file_case(args.file).model
+    run = start(args)
+    model = run.model
     if model.controller is None:
-        raise ValueError(f"{args.file}: a root locus needs a [controller] (type is none)")
+        raise ValueError(f"{run.header}: a root locus needs a [controller] (type is none)")
     from ..analysis.loci import root_locus
 
-    print(f"{args.file}: {model.label}, U0 = {args.speed:g} m/s", flush=True)
+    print(f"{run.header}, U0 = {args.speed:g} m/s", flush=True)
     res = root_locus(model, args.speed, k_max=args.k_max)
     print(res.summary())
-    rows = [
-        dict(
-            record="crossing",
-            k=c.k,
-            kind=c.kind,
-            direction=c.direction,
-            frequency_Hz=c.frequency / (2 * math.pi),
-            mode=c.mode,
-        )
-        for c in res.crossings
-    ]
+    crossings = [result_data(c) for c in res.crossings]
+    rows = [dict(record="crossing", **c) for c in crossings]
     rows += [dict(record="stable_gain_interval", k=a, k_hi=b) for a, b in res.stable_gain_intervals]
     data = dict(
         command="locus",
         file=args.file,
         label=res.label,
         U_m_s=res.U,
-        crossings=[
-            dict(
-                k=c.k,
-                kind=c.kind,
-                direction=c.direction,
-                frequency_Hz=c.frequency / (2 * math.pi),
-                mode=c.mode,
-                eigenvalue=complex(c.eigenvalue),
-            )
-            for c in res.crossings
-        ],
+        crossings=crossings,
         stable_gain_intervals=[list(iv) for iv in res.stable_gain_intervals],
         critical_gain=res.critical_gain,
         singular_gain=res.singular_gain,
         stable_at_reference=res.stable_at_reference,
         reference_poles=res.reference_poles,
     )
-    out = Outputs()
+    outputs, out = run.outputs, run.out
     if "plot" in outputs:
         import matplotlib
 

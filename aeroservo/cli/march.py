@@ -17,31 +17,74 @@ def add_arguments(p):
 
     add_file_argument(p)
     p.add_argument("--speed", type=positive_arg, required=True, help="flow speed U0 [m/s]")
-    p.add_argument("--duration", type=positive_arg, default=None, help="duration [s] (auto)")
+    p.add_argument(
+        "--duration",
+        type=positive_arg,
+        default=None,
+        help="duration [s] (default: from the eigenvalues at the speed, no mode growing more "
+        "than 1e4-fold)",
+    )
     p.add_argument("--signal", default="alpha", help="closed-loop output to fit (default alpha)")
     add_output_arguments(p)
+
+
+#: Largest growth of the fastest-growing mode over a run of the default duration: beyond,
+#: the plot shows a flat line and then a spike, and the critical mode is lost in it.
+MAX_GROWTH = 1e4
+
+
+def duration(model, U):
+    """The run's duration [s] from the eigenvalues at ``U``, and a sentence saying why.
+
+    Long enough to see the critical (least stable oscillatory) mode, ``λ_c = σ_c + iω_c``:
+    ``10/|σ_c|``, between 40 and 400 of its periods; but no longer than the time in which
+    the fastest-growing eigenvalue ``σ_max > 0`` (a divergence, or another flutter mode)
+    grows ``MAX_GROWTH``-fold, ``ln(MAX_GROWTH)/σ_max``, and at least 8 periods of the
+    critical mode (a fit of the second half needs four).
+    """
+    import math
+
+    import numpy as np
+
+    from ..analysis.stability import eigenvalues
+
+    lam = eigenvalues(model, U)[0]
+    lam = lam[np.isfinite(lam)]
+    osc = lam[lam.imag > 1e-9 * np.abs(lam)]
+    if osc.size == 0:
+        raise ValueError(f"{model.label} at U0 = {U:g} m/s has no oscillatory mode to march")
+    lam_c = osc[np.argmax(osc.real)]
+    period = 2 * math.pi / lam_c.imag
+    T = min(max(10.0 / max(abs(lam_c.real), 1e-6), 40 * period), 400 * period)
+    why = f"10/|σ| of the critical mode, 40 to 400 of its {period:.4g} s periods"
+    sigma = float(lam.real.max())
+    if sigma > 0 and math.log(MAX_GROWTH) / sigma < T:
+        T = max(math.log(MAX_GROWTH) / sigma, 8 * period)
+        why = (
+            f"the fastest-growing eigenvalue, σ = {sigma:.4g} 1/s, grows "
+            f"{MAX_GROWTH:.0e}-fold in {math.log(MAX_GROWTH) / sigma:.4g} s; at least 8 "
+            "periods of the critical mode"
+        )
+    return T, why
 
 
 def run(args) -> int:
     """Run ``aeroservo march``."""
     import math
 
-    from ._common import (
-        Outputs,
-        check_outputs,
-        csv_text,
-        figure_writer,
-        json_text,
-        load_file_case,
-        report,
-    )
+    from ._common import csv_text, figure_writer, json_text, report, start
 
-    outputs = check_outputs(args)
-    model = load_file_case(args.file).model
+    run = start(args)
+    model = run.model
     from ..analysis.marching import march
 
-    print(f"{args.file}: {model.label}, U0 = {args.speed:g} m/s", flush=True)
-    res = march(model, args.speed, T=args.duration, signal=args.signal)
+    print(f"{run.header}, U0 = {args.speed:g} m/s", flush=True)
+    if args.duration is None:
+        T, why = duration(model, args.speed)
+        print(f"duration {T:.4g} s ({why})")
+    else:
+        T = args.duration
+    res = march(model, args.speed, T=T, signal=args.signal)
     lam, meas = res.eigenvalue, res.measured
     two_pi = 2 * math.pi
     print(f"{'':<22}{'σ [1/s]':>14}{'f [Hz]':>12}")
@@ -66,7 +109,7 @@ def run(args) -> int:
         envelope=res.envelope,
         growing=res.growing,
     )
-    out = Outputs()
+    outputs, out = run.outputs, run.out
     if "plot" in outputs:
         import matplotlib
 

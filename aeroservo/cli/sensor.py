@@ -18,42 +18,40 @@ def add_arguments(p):
         type=int,
         default=None,
         metavar="J",
-        help="the flap mode (0-based, in the order of the [[flap]] tables) of a file with several",
+        help="the flap mode of a file with several, counted from 1 as everywhere on the "
+        "command line (1 is the first [[flap]] table, the tables' flap1)",
     )
     add_output_arguments(p)
 
 
 def run(args) -> int:
     """Run ``aeroservo sensor``."""
-    from ._common import (
-        Outputs,
-        check_outputs,
-        csv_text,
-        figure_writer,
-        json_text,
-        load_file_case,
-        report,
-    )
+    from ._common import csv_text, figure_writer, json_text, report, start
 
-    outputs = check_outputs(args)
-    model = load_file_case(args.file).model
+    run = start(args)
+    model = run.model
     if model.flap is None:
-        raise ValueError(f"{args.file}: the rigid airfoil has no flap (add a [flap] table)")
+        raise ValueError(f"{run.header}: the rigid airfoil has no flap (add a [flap] table)")
     modes = model.flaps
     if args.mode is None and len(modes) > 1:
         raise ValueError(
-            f"{args.file} has {len(modes)} flap modes: choose one with --mode 0..{len(modes) - 1}"
+            f"{run.header} has {len(modes)} flap modes: choose one with --mode 1..{len(modes)}"
         )
-    j = 0 if args.mode is None else args.mode
-    if not 0 <= j < len(modes):
+    # Counted from 1: the tables and warnings name the modes flap1, flap2, ...; a 0 is
+    # then always recognisably the count from 0, and is refused saying so.
+    j = 1 if args.mode is None else args.mode
+    if j == 0:
         raise ValueError(
-            f"--mode {j}: {args.file} has {len(modes)} flap mode(s), 0..{len(modes) - 1}"
+            "--mode 0: flap modes are counted from 1 on the command line (flap1 is the "
+            f"first [[flap]] table); {run.header} has mode(s) 1..{len(modes)}"
         )
+    if not 1 <= j <= len(modes):
+        raise ValueError(f"--mode {j}: {run.header} has {len(modes)} flap mode(s), 1..{len(modes)}")
     from ..model.sensors import constant_pressure_point
 
-    res = constant_pressure_point(modes[j])
+    res = constant_pressure_point(modes[j - 1])
     which = f", flap mode {j}" if len(modes) > 1 else ""
-    print(f"{args.file}: {model.label}{which}, hinge at ε = {res.eps_hp:g}")
+    print(f"{run.header}{which}, hinge at ε = {res.eps_hp:g}")
     if res.eps is None:
         print("no constant-pressure point ahead of the hinge")
     else:
@@ -61,7 +59,7 @@ def run(args) -> int:
     others = [r for r in res.roots if r != res.eps]
     if others:
         print("other points: " + ", ".join(f"{r:.6f}" for r in others))
-    out = Outputs()
+    outputs, out = run.outputs, run.out
     if "plot" in outputs:
         import matplotlib
 

@@ -10,57 +10,78 @@ DESCRIPTION = (
 )
 
 
-def _fmt(x, fmt=".2f"):
-    return "-" if x is None else format(x, fmt)
+def _fmt(x, digits=5):
+    """``x`` with ``digits`` significant digits in fixed notation (``-`` for None): the
+    precision follows the value, so 6.2901 (Theodorsen's U/(bω_α)) and 0.08342 Hz keep
+    their digits as 75.281 m/s does."""
+    if x is None:
+        return "-"
+    return format(x, f".{fixed_decimals(x, digits)}f")
+
+
+def fixed_decimals(x, digits=5) -> int:
+    """Decimals that show ``digits`` significant digits of ``x`` (at most 12)."""
+    import math
+
+    if not math.isfinite(x) or x == 0:
+        return 1
+    return max(0, min(12, digits - 1 - math.floor(math.log10(abs(x)))))
 
 
 def stability_table(results, labels=None) -> str:
     """One table of the stability results (``{name: StabilityResult}``)."""
-    labels = labels or {}
-    # Speeds of order 1 (Theodorsen's U/(bω_α)) get four decimals, m/s of wind turbines two.
-    num = ".4f" if max(r.U_range[1] for r in results.values()) < 20 else ".2f"
-    w = max([18] + [len(labels.get(nm, nm)) for nm in results])
+    from ._common import clean
+
+    labels = {nm: clean(labels.get(nm, nm) if labels else nm) for nm in results}
+    w = max([18] + [len(lab) for lab in labels.values()])
+    ivs = {nm: ", ".join(str(i) for i in r.stable_intervals) or "none" for nm, r in results.items()}
+    wi = max([22] + [len(v) for v in ivs.values()])
     head = (
-        f"{'configuration':<{w}} {'stable intervals [m/s]':<34} {'flutter [m/s]':>13} "
-        f"{'f [Hz]':>7} {'mode':>6} {'diverg. [m/s]':>13} {'reversal':>9}"
+        f"{'configuration':<{w}}  {'stable intervals [m/s]':<{wi}}  {'flutter [m/s]':>13}  "
+        f"{'f [Hz]':>9}  {'mode':>8}  {'diverg. [m/s]':>13}  {'reversal [m/s]':>14}"
     )
     lines = [head, "-" * len(head)]
     for name, r in results.items():
-        ivs = ", ".join(str(i) for i in r.stable_intervals) or "none"
         fl = r.flutter
         lines.append(
-            f"{labels.get(name, name):<{w}} {ivs:<34} {_fmt(fl and fl.U, num):>13} "
-            f"{_fmt(fl and fl.frequency_hz, num):>7} {(fl.mode if fl else '-'):>6} "
-            f"{_fmt(r.divergence_speed, num):>13} {_fmt(r.reversal, num):>9}"
+            f"{labels[name]:<{w}}  {ivs[name]:<{wi}}  {_fmt(fl and fl.U):>13}  "
+            f"{_fmt(fl and fl.frequency_hz, 4):>9}  {(clean(fl.mode) if fl else '-'):>8}  "
+            f"{_fmt(r.divergence_speed):>13}  {_fmt(r.reversal):>14}"
         )
     notes = []
     for name, r in results.items():
-        lab = labels.get(name, name)
+        lab = labels[name]
         for kind, mode, lam in r.unstable_at_start:
             notes.append(
-                f"  {lab}: {kind} of the {mode} mode already at "
+                f"  {lab}: {kind} of the {clean(mode)} mode already at "
                 f"{r.U_range[0]:g} m/s (λ = {lam:.4g})"
             )
         for c in r.crossings:
             if c.kind == "singular":
                 notes.append(
-                    f"  {lab}: det E changes sign at {c.U:.4f} m/s "
+                    f"  {lab}: det E changes sign at {_fmt(c.U)} m/s "
                     "(an eigenvalue passes through infinity; neither flutter nor "
                     "divergence)"
                 )
             if not c.resolved:
-                notes.append(f"  {lab}: crossing near {c.U:.3f} m/s UNRESOLVED")
+                notes.append(f"  {lab}: crossing near {_fmt(c.U)} m/s UNRESOLVED")
     if notes:
         lines += ["", "notes:"] + notes
     div = next((r.divergence_static for r in results.values() if r.divergence_static), None)
     if div:
-        lines.append(f"\nstatic divergence of the rigid section (closed form): {div:{num}} m/s")
+        lines.append(f"\nstatic divergence of the rigid section (closed form): {_fmt(div)} m/s")
     return "\n".join(lines)
 
 
 def add_arguments(p):
     """Arguments of ``aeroservo stability``."""
-    from ._common import CONFIGURATIONS, add_file_argument, add_output_arguments
+    from ._common import (
+        CONFIGURATIONS,
+        MAX_GRID,
+        add_file_argument,
+        add_output_arguments,
+        count_arg,
+    )
 
     add_file_argument(p, required=False)
     p.add_argument(
@@ -85,9 +106,10 @@ def add_arguments(p):
     p.add_argument("--U-max", type=positive_arg, default=None, help="highest speed [m/s]")
     p.add_argument(
         "-n",
-        type=int,
+        type=count_arg(3, MAX_GRID, "speeds of the starting grid"),
         default=None,
-        help="number of speeds of the starting grid (file's, or 100); the answer does not depend on it",
+        help=f"number of speeds of the starting grid, 3 to {MAX_GRID:,} (file's, or 100); "
+        "the answer does not depend on it",
     )
     add_output_arguments(p)
 
@@ -107,33 +129,27 @@ def run(args) -> int:
     from ..analysis.stability import default_speed_range, stability
     from ._common import (
         STABILITY_COLUMNS,
-        Outputs,
-        check_outputs,
         csv_text,
         figure_writer,
         json_text,
-        load_file_case,
         report,
         stability_json,
         stability_rows,
+        start,
     )
 
-    outputs = check_outputs(args)
+    if args.file is not None and args.config is not None:
+        raise ValueError("--config chooses a reference configuration; not with FILE")
+    if args.file is not None and args.omega_ratio is not None:
+        raise ValueError("--omega-ratio is the reference section's; set f_fl_Hz in FILE")
+    run = start(args)
     if args.file is not None:
-        if args.config is not None:
-            raise ValueError("--config chooses a reference configuration; not with FILE")
-        if args.omega_ratio is not None:
-            raise ValueError("--omega-ratio is the reference section's; set f_fl_Hz in FILE")
-        case = load_file_case(args.file)
-        model = case.model
-        if args.t_half is not None:
-            model = model.replace(t_half=args.t_half)
-        U_range, n = _speeds(args, case.U_range, case.n, default_speed_range(model))
-        name = model.label
-        models, labels = {name: model}, {}
+        model = run.model
+        U_range, n = _speeds(args, run.case.U_range, run.case.n, default_speed_range(model))
+        models, labels = {model.label: model}, {}
         th = model.t_half  # one number, or one per flap mode
         th = f"{th:g}" if not isinstance(th, tuple) else ", ".join(f"{t:g}" for t in th)
-        header = f"{args.file}: {name}, t½ = {th} s"
+        header = f"{run.header}, t½ = {th} s"
     else:
         from ..paper.reference import CONFIGURATIONS, LABELS, reference_model
 
@@ -153,7 +169,7 @@ def run(args) -> int:
     print(header, flush=True)
     results = {nm: stability(m, U_range, n) for nm, m in models.items()}
     print(stability_table(results, labels))
-    out = Outputs()
+    outputs, out = run.outputs, run.out
     if "plot" in outputs:
         from matplotlib.figure import Figure
 

@@ -50,48 +50,59 @@ def axis_label(param, path):
     return f"{name} [-]"
 
 
+#: Most parameter values of one sweep (each is a full stability analysis).
+MAX_VALUES = 10_000
+
+
 def parse_values(text):
     """``a:b:n`` (n evenly spaced values from a to b) or ``v1,v2,...``."""
     import numpy as np
 
     parts = text.split(":")
+    bad = ValueError(f"--values {text!r}: give a:b:n (n values from a to b) or v1,v2,...")
     try:
         if len(parts) == 3:
-            a, b, n = float(parts[0]), float(parts[1]), parts[2]
-            if int(n) != float(n) or int(n) < 1:
-                raise ValueError
-            vals = np.linspace(a, b, int(n))
+            a, b, n = float(parts[0]), float(parts[1]), float(parts[2])
+            if not (np.isfinite(n) and int(n) == n and n >= 1):
+                raise bad
+            if n > MAX_VALUES:
+                raise ValueError(f"--values {text!r}: {n:g} values, at most {MAX_VALUES}")
+            with np.errstate(all="ignore"):  # an overflow is refused just below
+                vals = np.linspace(a, b, int(n))
         elif len(parts) == 1:
             vals = np.array([float(v) for v in text.split(",")])
         else:
-            raise ValueError
-    except ValueError:
-        raise ValueError(
-            f"--values {text!r}: give a:b:n (n values from a to b) or v1,v2,..."
-        ) from None
+            raise bad
+    except ValueError as exc:
+        raise (exc if "at most" in str(exc) else bad) from None
     if not np.all(np.isfinite(vals)):
         raise ValueError(f"--values {text!r}: every value must be finite")
+    if vals.size > MAX_VALUES:
+        raise ValueError(f"--values {text!r}: {vals.size} values, at most {MAX_VALUES}")
     return vals
 
 
 def sweep_table(res, param, given) -> str:
     """One line per parameter value: stable intervals, the limit, its frequency and mode."""
+    from ._common import clean
+    from .stability import _fmt
+
+    param = clean(param)
     w = max(12, len(param))
+    ivs = [", ".join(str(i) for i in p.stable_intervals) or "none" for p in res.points]
+    wi = max([22] + [len(v) for v in ivs])
     head = (
-        f"{param:>{w}} {'stable intervals [m/s]':<36} {'limit [m/s]':>11} {'f [Hz]':>7} "
-        f"{'mode':>6} {'diverg. [m/s]':>13}"
+        f"{param:>{w}}  {'stable intervals [m/s]':<{wi}}  {'limit [m/s]':>11}  {'f [Hz]':>9}  "
+        f"{'mode':>8}  {'diverg. [m/s]':>13}"
     )
     lines = [head, "-" * len(head)]
-    for v, p in zip(given, res.points):
-        ivs = ", ".join(str(i) for i in p.stable_intervals) or "none"
+    for v, iv, p in zip(given, ivs, res.points):
         up = p.stable_intervals[0].upper if p.stable_intervals else None
         d = p.first("divergence")
-        f = f"{up.frequency_hz:7.2f}" if up is not None and up.kind == "flutter" else "      -"
+        f = _fmt(up.frequency_hz, 4) if up is not None and up.kind == "flutter" else "-"
         lines.append(
-            f"{v:>{w}.6g} {ivs:<36} "
-            f"{(f'{up.U:11.3f}' if up is not None else '          -')} {f} "
-            f"{(up.mode if up is not None else '-'):>6} "
-            f"{(f'{d.U:13.3f}' if d is not None else '            -')}"
+            f"{v:>{w}.6g}  {iv:<{wi}}  {_fmt(up and up.U):>11}  {f:>9}  "
+            f"{(clean(up.mode) if up is not None else '-'):>8}  {_fmt(d and d.U):>13}"
         )
     return "\n".join(lines)
 
@@ -101,41 +112,102 @@ def add_arguments(p):
     from ._common import add_file_argument, add_output_arguments
 
     add_file_argument(p)
-    p.add_argument("--param", required=True, metavar="PATH", help="dotted model field")
-    p.add_argument("--values", required=True, metavar="a:b:n", help="values of the parameter")
+    p.add_argument(
+        "--param",
+        required=True,
+        metavar="PATH",
+        help="a file key (flap.f_fl_Hz) or a dotted model field; with several flap modes or "
+        "controllers flap[k], controller[k] count from 1 (flap[1] is the first [[flap]] "
+        "table, the table's flap1)",
+    )
+    p.add_argument(
+        "--values",
+        required=True,
+        metavar="a:b:n",
+        help=f"values of the parameter in its unit: a:b:n (n from 1 to {MAX_VALUES}) or "
+        "v1,v2,...; negative values as they are (--values -0.5:0:3)",
+    )
     p.add_argument("--n-jobs", type=int, default=1, help="worker processes (default 1)")
     add_output_arguments(p)
+
+
+def one_based(param) -> str:
+    """``param`` with its indices ``[k]`` (counted from 1 on the command line) made the
+    0-based indices of the section-file keys and model paths.
+
+    The command line counts flap modes, controllers and actuators from 1, as its tables
+    name them (``flap1`` is the first ``[[flap]]`` table): ``flap[1].f_fl_Hz`` is the
+    first mode's frequency.  ``[0]`` (the count from 0) is refused with that explanation.
+    """
+
+    def shift(m):
+        k = int(m.group(1))
+        if k < 1:
+            raise ValueError(
+                f"--param {param!r}: flap modes, controllers and actuators are counted from 1 "
+                f"on the command line (flap1 is the first [[flap]] table), got [{k}]"
+            )
+        return f"[{k - 1}]"
+
+    if re.search(r"\[\s*[-+]", param):
+        raise ValueError(f"--param {param!r}: an index [k] counts from 1, no sign")
+    return re.sub(r"\[(\d+)\]", shift, param)
+
+
+def as_one_based(path) -> str:
+    """A model path's 0-based indices shown counted from 1 (:func:`one_based` undone)."""
+    return re.sub(r"\[(\d+)\]", lambda m: f"[{int(m.group(1)) + 1}]", path)
+
+
+def sweep_rows(res, param, given) -> list:
+    """One CSV row per record of every point, in the file's units: the parameter as the
+    user named it, speeds ``U_m_s``, frequencies ``frequency_Hz`` (no comment lines)."""
+    from ._common import stability_rows
+
+    rows = []
+    for v, p in zip(given, res.points):
+        name = res.labels.get(p.configuration, p.configuration)
+        rows += stability_rows({name: p}, extra={param: float(v)})
+    for r in rows:  # a point has no range of its own: the sweep's
+        if r["record"] == "unstable_at_start":
+            r["U_m_s"] = res.U_range[0]
+    return rows
 
 
 def run(args) -> int:
     """Run ``aeroservo sweep``."""
     from ._common import (
-        Outputs,
-        check_outputs,
-        crossing_dict,
+        STABILITY_COLUMNS,
+        csv_text,
         figure_writer,
-        interval_dict,
         json_text,
-        load_file_case,
         report,
+        result_data,
+        start,
     )
 
-    outputs = check_outputs(args)
     values = parse_values(args.values)
     if args.n_jobs < 1:
         raise ValueError(f"--n-jobs {args.n_jobs}: must be >= 1")
-    case = load_file_case(args.file)
+    file_param = one_based(args.param)
+    run = start(args)
+    case = run.case
     from ..analysis.stability import default_speed_range
     from ..analysis.sweeps import set_parameter, sweep
     from ..model.sectionfile import model_parameter
 
-    path, scale = model_parameter(args.param)
+    path, scale = model_parameter(file_param)
     given = values  # in the file's units
     values = values * scale
-    set_parameter(case.model, path, float(values[0]))  # a bad path fails here
+    shown = as_one_based(path)
+    try:
+        set_parameter(case.model, path, float(values[0]))  # a bad path fails here
+    except (ValueError, TypeError, IndexError, AttributeError, KeyError) as exc:
+        msg = str(exc).replace(path, shown) if path != shown else str(exc)
+        raise ValueError(f"--param {args.param!r}: {msg}") from None
     U_range = case.U_range or default_speed_range(case.model)
-    note = "" if path == args.param else f" (model field {path} = {scale:g} × value)"
-    print(f"{args.file}: {case.model.label}, {args.param} = {args.values}{note}", flush=True)
+    note = "" if path == file_param else f" (model field {shown} = {scale:g} × value)"
+    print(f"{run.header}, {args.param} = {args.values}{note}", flush=True)
     res = sweep(
         case.model,
         {path: values},
@@ -145,41 +217,28 @@ def run(args) -> int:
         quiet=True,
     )
     print(sweep_table(res, args.param, given))
-    out = Outputs()
+    outputs, out = run.outputs, run.out
     if "plot" in outputs:
         import matplotlib
 
         matplotlib.use("Agg")
         # the x axis as the user named the parameter, in its units (the file's, or SI)
-        res.units[path] = axis_label(args.param, path)
+        res.units[path] = axis_label(args.param, shown)
         ax = res.plot(scale=None if scale == 1.0 else 1.0 / scale)
         out.add(outputs["plot"], figure_writer(ax.figure))
-    out.add_text(
-        outputs.get("json"),
-        json_text(
-            dict(
-                command="sweep",
-                file=args.file,
-                parameter=args.param,
-                model_parameter=path,
-                scale=scale,
-                U_range_m_s=list(res.U_range),
-                points=[
-                    dict(
-                        value=float(v),
-                        stable_intervals=[interval_dict(iv) for iv in p.stable_intervals],
-                        crossings=[crossing_dict(c) for c in p.crossings],
-                        unstable_at_start=[
-                            {"kind": k, "mode": m, "eigenvalue": complex(lam)}
-                            for k, m, lam in p.unstable_at_start
-                        ],
-                    )
-                    for v, p in zip(given, res.points)
-                ],
-            )
-        ),
+    points = [dict(value=float(v), **result_data(p)) for v, p in zip(given, res.points)]
+    data = dict(
+        command="sweep",
+        file=args.file,
+        parameter=args.param,
+        model_parameter=shown,
+        scale=scale,
+        U_range_m_s=list(res.U_range),
+        points=points,
     )
+    out.add_text(outputs.get("json"), json_text(data))
     if "csv" in outputs:
-        out.add_text(outputs["csv"], res.to_csv())
+        columns = (args.param,) + STABILITY_COLUMNS
+        out.add_text(outputs["csv"], csv_text(sweep_rows(res, args.param, given), columns))
     report(out.commit())
     return 0

@@ -6,8 +6,9 @@ from ._common import nonnegative_arg as nonneg
 from ._common import positive_arg as positive
 
 DESCRIPTION = (
-    "Ziegler-Nichols tuning of the gain of the controller in FILE, or of a Table 1 "
-    "controller of the reference section, at one flow speed."
+    "Ziegler-Nichols tuning of the gain of the controller in FILE (gains as multiples k_p "
+    "of the file's gains), or of a Table 1 controller of the reference section, at one "
+    "flow speed."
 )
 
 
@@ -32,27 +33,90 @@ def add_arguments(p):
     add_output_arguments(p, plot=False)
 
 
+def tuning_table(res, reference_name) -> str:
+    """The tuned gains per rule beside ``reference_name``'s gains, columns two spaces apart.
+
+    ``reference_name`` names the gains at ``k = 1`` (the file's controller, or the paper's
+    Table 1 for the reference section).
+    """
+    from ._common import clean
+
+    u = res.ultimate
+    names = [clean(n) for n in u.reference]
+    cols = [f"{n} tuned" for n in names] + [f"{n} ({reference_name})" for n in names]
+    widths = [max(11, len(c)) for c in cols]
+    rules = [clean(r.rule.name) for r in res.rows]
+    wr = max([4] + [len(r) for r in rules])
+    ivs = [
+        "unstable at U0" if r.stable_interval is None else str(r.stable_interval) for r in res.rows
+    ]
+    wi = max([len("stable U0 interval (P) [m/s]")] + [len(v) for v in ivs])
+    head = "  ".join(
+        [f"{'rule':<{wr}}"]
+        + [f"{c:>{w}}" for c, w in zip(cols, widths)]
+        + [f"{'k_p':>8}", f"{'T_i [s]':>9}", f"{'T_d [s]':>9}"]
+        + [f"{'stable U0 interval (P) [m/s]':>{wi}}", f"{'PI/PID at U0':>12}"]
+    )
+    lines = [head, "-" * len(head)]
+    for rule, iv, r in zip(rules, ivs, res.rows):
+        fl = "-" if r.full_law_stable is None else ("stable" if r.full_law_stable else "UNSTABLE")
+        values = [r.gains[n] for n in u.reference] + list(u.reference.values())
+        lines.append(
+            "  ".join(
+                [f"{rule:<{wr}}"]
+                + [f"{v:>{w}.5g}" for v, w in zip(values, widths)]
+                + [f"{r.k_p:>8.4g}"]
+                + [f"{('-' if t is None else format(t, '.4g')):>9}" for t in (r.T_i, r.T_d)]
+                + [f"{iv:>{wi}}", f"{fl:>12}"]
+            )
+        )
+    return "\n".join(lines)
+
+
+def ultimate_lines(u, reference_name) -> list:
+    """``K_u`` and ``T_u``, and why python-control's gain margin may differ."""
+    import math
+
+    from ._common import clean
+
+    g = ", ".join(f"{clean(k)} = {v:.5g}" for k, v in u.gains.items())
+    lines = [
+        f"ultimate gain K_u = {u.k_u:.6g} × the {reference_name} gains ({g}); "
+        f"T_u = {u.T_u:.5g} s ({u.omega_u / (2 * math.pi):.4g} Hz, {u.kind}, "
+        f"{clean(u.mode)} mode), at U0 = {u.U:g} m/s, t½ = {u.t_half:g} s",
+        f"control.margin's gain margin {u.margin_k_u:.6g} at ω = {u.margin_omega_u:.6g} rad/s",
+    ]
+    if not math.isclose(u.margin_k_u, u.k_u, rel_tol=1e-6):
+        lines.append(
+            "  (it differs from K_u: K_u is the lowest gain multiplier at which a closed-loop "
+            "pole crosses into the right half-plane, followed along the gain; the margin is "
+            "read where the loop's phase crosses -180°, which, where the phase crosses "
+            "several times or the crossing pole is real (ω = 0), is another crossing than "
+            "the first; the tuning uses K_u)"
+        )
+    return lines
+
+
 def run(args) -> int:
     """Run ``aeroservo tune``."""
+    from ._common import csv_text, json_text, report, start
+
+    if args.file is not None and (args.controller is not None or args.omega_ratio is not None):
+        raise ValueError("--controller and --omega-ratio are the reference section's")
+    run = start(args)
     from ..analysis.tuning import ZN_RULES, tune
-    from ._common import Outputs, check_outputs, csv_text, json_text, load_file_case, report
 
     if args.rule != "all" and args.rule not in ZN_RULES:
         raise ValueError(
             f"--rule {args.rule!r} unknown; choose all or one of {', '.join(ZN_RULES)}"
         )
-    outputs = check_outputs(args)
     if args.file is not None:
-        if args.controller is not None or args.omega_ratio is not None:
-            raise ValueError("--controller and --omega-ratio are the reference section's")
-        case = load_file_case(args.file)
-        model = case.model
+        model = run.model
         if model.controller is None:
-            raise ValueError(f"{args.file}: tuning needs a [controller] (type is none)")
-        if args.t_half is not None:
-            model = model.replace(t_half=args.t_half)
-        U_range = case.U_range or (1.0, 300.0)
-        title = f"Ziegler-Nichols tuning, {args.file}: {model.label}"
+            raise ValueError(f"{run.header}: tuning needs a [controller] (type is none)")
+        U_range = run.case.U_range or (1.0, 300.0)
+        title = f"Ziegler-Nichols tuning, {run.header}"
+        reference_name = "file's"
     else:
         from ..paper.reference import reference_model
 
@@ -64,10 +128,12 @@ def run(args) -> int:
         )
         U_range = (1.0, 300.0)
         title = f"Ziegler-Nichols tuning, reference section, ω_fl/ω_α = {omega_ratio:g}"
+        reference_name = "Table 1"
     rules = None if args.rule == "all" else [args.rule]
     print(title, flush=True)
     res = tune(model, args.speed, rules, k_max=args.k_max, U_range=U_range)
-    print(res.table())
+    print("\n".join(ultimate_lines(res.ultimate, reference_name)))
+    print(tuning_table(res, reference_name))
     if res.ultimate.singular_gain is not None:
         print(
             f"note: the zero-lag pressure loop has a pole through infinity at k = "
@@ -81,16 +147,8 @@ def run(args) -> int:
         row.update(stable_lo_m_s=iv.lo if iv else None, stable_hi_m_s=iv.hi if iv else None)
         row["full_law_stable"] = r.full_law_stable
         rows.append(row)
-    u = res.ultimate
-    data = dict(
-        command="tune",
-        file=args.file,
-        U_m_s=args.speed,
-        ultimate=u,
-        rows=rows,
-    )
-    out = Outputs()
-    out.add_text(outputs.get("json"), json_text(data))
-    out.add_text(outputs.get("csv"), csv_text(rows))
-    report(out.commit())
+    data = dict(command="tune", file=args.file, U_m_s=args.speed, ultimate=res.ultimate, rows=rows)
+    run.out.add_text(run.outputs.get("json"), json_text(data))
+    run.out.add_text(run.outputs.get("csv"), csv_text(rows))
+    report(run.out.commit())
     return 0
