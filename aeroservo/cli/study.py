@@ -10,7 +10,7 @@ DESCRIPTION = (
 
 def add_arguments(p):
     """Arguments of ``aeroservo study``."""
-    from ._common import STUDIES, STUDY_ALIASES
+    from ._common import STUDIES, STUDY_ALIASES, count_arg
 
     p.add_argument(
         "name",
@@ -24,11 +24,16 @@ def add_arguments(p):
     )
     p.add_argument(
         "--n-values",
-        type=int,
+        type=count_arg(2, 10_000, "parameter values"),
         default=None,
         help="number of parameter values (default: 91 ratios / 104 half times)",
     )
-    p.add_argument("--n-jobs", type=int, default=None, help="worker processes (default: cores)")
+    p.add_argument(
+        "--n-jobs",
+        type=count_arg(1, 256, "worker processes"),
+        default=None,
+        help="worker processes (default: cores)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 

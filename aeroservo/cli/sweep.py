@@ -109,7 +109,7 @@ def sweep_table(res, param, given) -> str:
 
 def add_arguments(p):
     """Arguments of ``aeroservo sweep``."""
-    from ._common import add_file_argument, add_output_arguments
+    from ._common import add_file_argument, add_output_arguments, count_arg
 
     add_file_argument(p)
     p.add_argument(
@@ -127,7 +127,12 @@ def add_arguments(p):
         help=f"values of the parameter in its unit: a:b:n (n from 1 to {MAX_VALUES}) or "
         "v1,v2,...; negative values as they are (--values -0.5:0:3)",
     )
-    p.add_argument("--n-jobs", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument(
+        "--n-jobs",
+        type=count_arg(1, 256, "worker processes"),
+        default=1,
+        help="worker processes (default 1)",
+    )
     add_output_arguments(p)
 
 
@@ -200,11 +205,12 @@ def run(args) -> int:
     given = values  # in the file's units
     values = values * scale
     shown = as_one_based(path)
-    try:
-        set_parameter(case.model, path, float(values[0]))  # a bad path fails here
-    except (ValueError, TypeError, IndexError, AttributeError, KeyError) as exc:
-        msg = str(exc).replace(path, shown) if path != shown else str(exc)
-        raise ValueError(f"--param {args.param!r}: {msg}") from None
+    for v, x in zip(given, values):  # a bad path or any bad value fails here, named
+        try:
+            set_parameter(case.model, path, float(x))
+        except (ValueError, TypeError, IndexError, AttributeError, KeyError) as exc:
+            msg = str(exc).replace(path, shown) if path != shown else str(exc)
+            raise ValueError(f"--param {args.param!r} = {v:g}: {msg}") from None
     U_range = case.U_range or default_speed_range(case.model)
     note = "" if path == file_param else f" (model field {shown} = {scale:g} × value)"
     print(f"{run.header}, {args.param} = {args.values}{note}", flush=True)
