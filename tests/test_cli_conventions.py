@@ -166,3 +166,11 @@ def test_top_level_help_names_every_subcommand():
     lines = " ".join(text.split()).split(". ")
     lists = [ln for ln in lines if sum(name in ln for name in SUBCOMMANDS) >= 3]
     assert lists and all(all(name in ln for name in SUBCOMMANDS) for ln in lists), lists
+
+
+def test_the_light_rule_names_are_the_tuning_rules():
+    """``tune --rule`` is checked against a light copy (no python-control loaded)."""
+    from aeroservo.analysis.tuning import ZN_RULES
+    from aeroservo.cli._common import TUNING_RULES
+
+    assert TUNING_RULES == tuple(ZN_RULES)

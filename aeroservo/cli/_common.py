@@ -28,6 +28,19 @@ STUDIES = ("flap_stiffness", "controllers", "control_lag", "divergence_reversal"
 #: The studies' numbers 1-4 as names (the aliases of :func:`aeroservo.paper.studies.run_study`).
 STUDY_ALIASES = {str(i + 1): name for i, name in enumerate(STUDIES)}
 
+#: The keys of :data:`aeroservo.analysis.tuning.ZN_RULES`, for ``tune --rule``.
+TUNING_RULES = (
+    "P",
+    "PI",
+    "PD",
+    "PID",
+    "Pessen integral",
+    "some overshoot",
+    "no overshoot",
+    "Tyreus-Luyben PI",
+    "Tyreus-Luyben PID",
+)
+
 #: Figure formats matplotlib writes without extra packages.
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff")
 

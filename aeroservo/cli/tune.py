@@ -99,17 +99,17 @@ def ultimate_lines(u, reference_name) -> list:
 
 def run(args) -> int:
     """Run ``aeroservo tune``."""
-    from ._common import csv_text, json_text, report, start
+    from ._common import TUNING_RULES, csv_text, json_text, report, start
 
+    if args.rule != "all" and args.rule not in TUNING_RULES:
+        raise ValueError(
+            f"--rule {args.rule!r} unknown; choose all or one of {', '.join(TUNING_RULES)}"
+        )
     if args.file is not None and (args.controller is not None or args.omega_ratio is not None):
         raise ValueError("--controller and --omega-ratio are the reference section's")
     run = start(args)
-    from ..analysis.tuning import ZN_RULES, tune
+    from ..analysis.tuning import tune
 
-    if args.rule != "all" and args.rule not in ZN_RULES:
-        raise ValueError(
-            f"--rule {args.rule!r} unknown; choose all or one of {', '.join(ZN_RULES)}"
-        )
     if args.file is not None:
         model = run.model
         if model.controller is None:
