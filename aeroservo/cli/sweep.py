@@ -7,9 +7,12 @@ import re
 DESCRIPTION = (
     "Stability limits of the file's model along one parameter: a key of the file in its "
     "units (e.g. flap.f_fl_Hz, actuator.t_half_s, controller.A_dp, section.eps_ea; with "
-    "several flap modes or controllers flap[1].f_fl_Hz, controller[0].A_dp, "
-    "actuator.t_half_s[1]), or a dotted path of the model's fields in SI units (e.g. "
-    "flap.omega_fl [rad/s], t_half, flap.modes[1].omega_fl)."
+    "several flap modes or controllers flap[2].f_fl_Hz, controller[1].A_dp, "
+    "actuator.t_half_s[2]), or a dotted path of the model's fields in SI units (e.g. "
+    "flap.omega_fl [rad/s], t_half, flap.modes[2].omega_fl).  Flap modes, controllers and "
+    "actuators are counted from 1, as the tables name them (flap1, beta1: the first "
+    "[[flap]] table); [0] is refused.  The CSV is in the file's units: the parameter as "
+    "named, U_m_s, frequency_Hz."
 )
 
 

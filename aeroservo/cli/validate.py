@@ -32,9 +32,10 @@ def run(args) -> int:
     import time
 
     from ..paper.validation import convergence_study, cross_validation, published_cases
-    from ._common import Outputs, check_outputs, csv_text, figure_writer, json_text, report
+    from ._common import csv_text, figure_writer, json_text, report, start
 
-    outputs = check_outputs(args)
+    run = start(args)
+    outputs, out = run.outputs, run.out
     t0 = time.perf_counter()
     print("Published cases (docs/theory.md §9), U/(bω_α):")
     print(published_cases())
@@ -65,7 +66,6 @@ def run(args) -> int:
             "\nTime marching (closed-loop StateSpace, python-control) vs the critical eigenvalue:"
         )
         print(march.table())
-    out = Outputs()
     if "plot" in outputs:
         from ..plotting.validation import validation_figure
 
