@@ -204,3 +204,20 @@ def test_outputs_are_written_together_and_named_by_the_user(cases):
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     assert sorted(os.listdir(cases)) == ["base.toml", "dp.toml", "fig.png", "r.csv", "r.json"]
+
+
+def test_a_failure_while_writing_names_the_users_file(tmp_path):
+    """A refusal after the checks (a full disk) names the user's file, not the temporary
+    one, and leaves nothing behind."""
+    from aeroservo.cli._common import Outputs
+
+    def full_disk(tmp):
+        raise OSError(28, "No space left on device", tmp)
+
+    out = Outputs()
+    out.add_text(str(tmp_path / "a.json"), "{}")
+    out.add(str(tmp_path / "b.csv"), full_disk)
+    with pytest.raises(OSError) as exc:
+        out.commit()
+    assert str(tmp_path / "b.csv") in str(exc.value) and ".aeroservo-" not in str(exc.value)
+    assert os.listdir(tmp_path) == []
