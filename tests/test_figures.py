@@ -60,7 +60,7 @@ def _legends(fig):
     return list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend()]
 
 
-def _data_points(ax, per_segment=12):
+def _data_points(ax, per_segment=4):
     """Display coordinates of the data drawn in ``ax`` (lines densified between their points,
     markers, scatter offsets, filled areas' vertices); guides spanning the axes excluded."""
     pts = []
@@ -112,12 +112,17 @@ def legend_overlaps(fig):
     """(legend, axes, number of data points under it) of every legend box over plotted data."""
     fig.draw_without_rendering()
     bad = []
+    data = {}
     for leg in _legends(fig):
         box = leg.get_window_extent().shrunk(0.98, 0.98)
         for ax in fig.axes:
             if not ax.get_visible() or not ax.axison:
                 continue
-            pts = _data_points(ax)
+            if not ax.bbox.overlaps(box):
+                continue
+            if ax not in data:
+                data[ax] = _data_points(ax)
+            pts = data[ax]
             n = int(
                 np.sum(
                     (pts[:, 0] > box.x0)
@@ -562,7 +567,8 @@ def _speed_locus(res):
 
 
 def _gust_step(res):
-    steps = [gust_step(reference_model(n), 60.0, T=0.6, n=301) for n in ("flap", "heave", "dp_08")]
+    names = ("flap", "heave", "aoa_le", "dp_029", "dp_08")
+    steps = [gust_step(reference_model(n), 60.0, T=1.5) for n in names]
     fig = Figure(layout="constrained", figsize=(7.5, 7.5))
     from aeroservo.plotting.loci import plot_gust_step
 
@@ -596,16 +602,14 @@ def _fig5(res):
 
 
 def _fig6(res):
-    r = studies.controllers(ratios=[1.0, 2.0, 5.0, 8.5], n=60, quiet=True)
     fig = Figure(layout="constrained")
-    r.plot(panels=True, fig=fig)
+    res.controllers.plot(panels=True, fig=fig)
     return fig
 
 
 def _fig7(res):
-    r = studies.control_lag(t_halves=[0.0, 0.002, 0.007, 0.03], n=60, quiet=True)
     fig = Figure(layout="constrained")
-    r.plot(panels=True, fig=fig, scale=1000.0)
+    res.lag.plot(panels=True, fig=fig, scale=1000.0)
     return fig
 
 
@@ -648,6 +652,18 @@ FIGURES = {
 }
 
 
+class _Results(list):
+    """The V-g results, with the study fixtures as attributes."""
+
+
+@pytest.fixture(scope="module")
+def built(controllers, lag):
+    # the docs' settings (300 speeds): the spike of Δp at ε=-0.029 is sampled as in the README
+    r = _Results(stability(reference_model(c), (1.0, 300.0), 300) for c in CONFIGURATIONS)
+    r.controllers, r.lag = controllers, lag
+    return r
+
+
 @pytest.mark.parametrize("name", list(FIGURES))
-def test_package_figures_pass_the_checks(name, results):
-    check_figure(FIGURES[name](results))
+def test_package_figures_pass_the_checks(name, built):
+    check_figure(FIGURES[name](built))

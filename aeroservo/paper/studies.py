@@ -145,6 +145,7 @@ def _refined(run, values, rounds=REFINE):
     ``rounds`` extra runs, each over at most one new value per interval of the grid.
     """
     res = run(np.asarray(values, dtype=float))
+    n0 = len(res.points)
     for _ in range(int(rounds)):
         have = {p.values[0] for p in res.points}
         new = set()
@@ -162,7 +163,11 @@ def _refined(run, values, rounds=REFINE):
             break
         more = run(np.array(sorted(new)))
         res = replace(res, points=list(res.points) + list(more.points))
-    return res
+    if len(res.points) == n0:
+        return res
+    order = {c: k for k, c in enumerate(res.configurations)}
+    points = sorted(res.points, key=lambda p: (order[p.configuration], p.values))
+    return replace(res, points=points)
 
 
 def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), refine=None, **kw):

@@ -232,7 +232,7 @@ def plot_flap_shapes(shapes, ax=None):
         ax.set_xlabel(r"chord position $\varepsilon = x/b$ [-]")
         ax.set_ylabel(r"$\bar u(\varepsilon) = u/b$ per unit $\beta$ [-]")
         ax.set_title("Flap mode shapes")
-        ax.legend()
+        legend_outside(ax)
     return ax
 
 

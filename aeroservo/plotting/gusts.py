@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
+from .style import legend_outside
+
 __all__ = ["plot_eog"]
 
 _UNITS = {"L": "N/m", "M": "N", "GF": "N"}
@@ -40,7 +42,7 @@ def plot_eog(results, axes=None, outputs=("L",)):
                 ax.plot(r.t, r.y[o], label=r.label)
         ax.set_ylabel(f"{o} [{_UNITS.get(o, '')}]")
     axes[-1].set_xlabel("t [s]")
-    axes[1].legend(fontsize="small")
+    legend_outside(axes[1])
     for ax in axes:
         ax.grid(alpha=0.3)
     return axes

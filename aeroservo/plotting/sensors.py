@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from .style import legend_outside
+
 __all__ = ["plot_constant_pressure"]
 
 
@@ -42,7 +44,7 @@ def plot_constant_pressure(result, axes=None):
         ax.set_ylim(-0.3 * t, 2.5 * t)
     h0, l0 = axes[0].get_legend_handles_labels()
     h1, l1 = twin.get_legend_handles_labels()
-    axes[0].legend(h0 + h1, l0 + l1, fontsize=8, loc="upper center")
+    legend_outside(axes[0], h0 + h1, l0 + l1)
     axes[1].plot(e, a / result.lift_alpha, label="per unit α")
     axes[1].plot(e, b / result.lift_beta, label="per unit β")
     axes[1].set_ylabel("Δp / (L/b)")
@@ -60,5 +62,5 @@ def plot_constant_pressure(result, axes=None):
             f"ε = {r:.4f}", (r, val), textcoords="offset points", xytext=(6, 8), fontsize=9
         )
     axes[0].set_title("Static pressure jump; constant-pressure point marked")
-    axes[1].legend(fontsize=8, loc="upper center")
+    legend_outside(axes[1])
     return axes

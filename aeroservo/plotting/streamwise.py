@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import OKABE_ITO, rc_context
+from .style import OKABE_ITO, legend_outside, rc_context
 
 __all__ = ["plot_ratio_study", "plot_streamwise_mode", "plot_time_response"]
 
@@ -47,7 +47,7 @@ def plot_ratio_study(study, ax=None):
         )
     ax.set_xlabel(r"heave-to-pitch frequency ratio $\omega_y/\omega_\alpha$ [-]")
     ax.set_ylabel(r"flutter speed $U_0$ [m/s]")
-    ax.legend(fontsize="small")
+    legend_outside(ax)
     ax.grid(alpha=0.3)
     return ax
 
@@ -76,7 +76,7 @@ def plot_streamwise_mode(results, axes=None, labels=None):
     ax_d.set_ylabel(r"streamwise damping $\zeta$ [-]")
     ax_f.set_ylabel(r"frequency $\mathrm{Im}\,\lambda/2\pi$ [Hz]")
     ax_f.set_xlabel(r"flow speed $U_0$ [m/s]")
-    ax_d.legend(fontsize="small")
+    legend_outside(ax_d)
     for a in (ax_d, ax_f):
         a.grid(alpha=0.3)
     return np.array([ax_d, ax_f])
@@ -108,6 +108,6 @@ def plot_time_response(resp, axes=None, names=("x", "y", "alpha")):
         ax.set_ylabel(rf"$\Delta {sym}$ [{units.get(n, '-')}]")
         ax.grid(alpha=0.3)
     axes[0].set_title(rf"$U_0$ = {resp.U0:g} m/s, max Re $\lambda$ = {resp.max_real:.3g} 1/s")
-    axes[0].legend(fontsize="small")
+    legend_outside(axes[0])
     axes[-1].set_xlabel(r"time $t$ [s]")
     return axes

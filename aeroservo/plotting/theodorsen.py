@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from .style import MODE_STYLES
+from .style import MODE_STYLES, legend_outside
 
 __all__ = ["plot_determinant_roots", "plot_vg"]
 
@@ -62,7 +62,7 @@ def plot_determinant_roots(result, ax=None):
     ax.set_xlabel(r"inverse reduced frequency $1/k$ [-]")
     ax.set_ylabel(r"$\sqrt{X} = \omega_\alpha/\omega$ [-]")
     ax.set_title(result.message, fontsize=8)
-    ax.legend(loc="best")
+    legend_outside(ax)
     return ax
 
 
@@ -105,5 +105,5 @@ def plot_vg(result, axes=None):
     ax_g.set_ylabel("required damping $g$ [-]")
     ax_w.set_ylabel(r"$\omega/\omega_\alpha$ [-]")
     ax_w.set_xlabel(r"reduced speed $U/(b\omega_\alpha)$ [-]")
-    ax_g.legend(loc="best", fontsize=8)
+    legend_outside(ax_g)
     return axes

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import OKABE_ITO, rc_context, readable
+from .style import OKABE_ITO, legend_outside, rc_context, readable
 
 __all__ = [
     "plot_cross_validation",
@@ -321,7 +321,7 @@ def plot_marching(runs, axes=None):
         )
         ax.set_ylabel(f"|{r.signal}| [{_UNITS.get(r.signal, '-')}]")
     axes[-1].set_xlabel(r"time $t$ [s]")
-    axes[0].legend(fontsize="small", loc="upper left")
+    legend_outside(axes[0])
     return axes
 
 
