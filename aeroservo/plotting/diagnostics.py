@@ -9,6 +9,7 @@ from .style import (
     CONFIG_COLOURS,
     LABELS,
     OKABE_ITO,
+    TOL_BRIGHT,
     config_label,
     config_style,
     legend_outside,
@@ -258,7 +259,7 @@ def plot_indicial_functions(k, curves, reference=None, ax=None, reference_label=
     """
     with rc_context():
         axes = _fig(ax, 2, (10.5, 3.8), sharex=True)
-        blues = ["#E69F00", "#009E73", "#CC79A7", "#0072B2"]
+        blues = list(TOL_BRIGHT[:4])  # sets, not configurations
         styles = ["--", "-.", ":", (0, (5, 1))]
         if reference is not None:
             for a, part in zip(axes, (np.real, np.imag)):

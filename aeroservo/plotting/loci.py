@@ -308,13 +308,14 @@ def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True, zoom=
     hide_wake : bool
         Leave out wake-dominated branches.
     zoom : bool
-        Draw the inset.
+        Draw the inset (not when ``xlim`` or ``ylim`` is given).
     """
     with rc_context():
         ax = _ax(ax, (8.5, 5))
         r = locus.result
         lam = r.eigenvalues * _HZ
         osc = lam[np.isfinite(lam) & (np.abs(lam.imag) > 1e-6)]
+        given = xlim is not None or ylim is not None  # the caller zooms: no inset
         if xlim is None:
             lo = np.percentile(osc.real, 1) if osc.size else -10
             hi = max(np.percentile(osc.real, 99.5) if osc.size else 1.0, 1.0 * _HZ)
@@ -323,7 +324,7 @@ def plot_speed_locus(locus, ax=None, xlim=None, ylim=None, hide_wake=True, zoom=
         if ylim is None:
             ylim = (0.0, (np.abs(osc.imag).max() if osc.size else 10.0) * 1.1)
         axes = [ax]
-        box = _zoom_box(r, lam) if zoom else None
+        box = _zoom_box(r, lam) if zoom and not given else None
         if box is not None:
             inset = ax.inset_axes([0.04, 0.34, 0.42, 0.54])
             axes.append(inset)

@@ -19,6 +19,7 @@ import contextlib
 __all__ = [
     "OKABE_ITO",
     "TOL_MUTED",
+    "TOL_BRIGHT",
     "CONFIG_COLOURS",
     "CONFIG_LINESTYLES",
     "config_style",
@@ -194,6 +195,10 @@ TOL_MUTED = {
     "purple": "#AA4499",
     "pale grey": "#BBBBBB",
 }
+
+#: Paul Tol's "bright" palette: parameter sets, indicial sets and convergence cases that are
+#: neither configurations nor modes (so none of them shares a colour with those).
+TOL_BRIGHT = ("#4477AA", "#EE6677", "#228833", "#CCBB44", "#66CCEE", "#AA3377")
 
 #: Modes (the branch's identity where it starts): one hue, one marker and one line style
 #: each, the same in V-g, V-f and locus figures.  The markers sit on computed points.

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import OKABE_ITO, legend_outside, rc_context, readable
+from .style import OKABE_ITO, TOL_BRIGHT, legend_outside, rc_context, readable
 
 __all__ = [
     "plot_cross_validation",
@@ -21,10 +21,7 @@ __all__ = [
 
 _LS = {"flat plate": "-", "Jones": "--"}
 #: Colours of the parameter sets of a cross-validation figure (not configurations).
-_SET_COLOURS = [
-    OKABE_ITO[k]
-    for k in ("blue", "orange", "bluish green", "vermillion", "reddish purple", "sky blue")
-]
+_SET_COLOURS = list(TOL_BRIGHT)
 
 
 def _axes(ax):
@@ -239,9 +236,7 @@ def plot_convergence(results, ax=None):
     results : sequence of convergence results (``n_points``, ``rel_error``, ``label``).
     ax : matplotlib axes, optional
     """
-    cols = [
-        OKABE_ITO[k] for k in ("blue", "orange", "bluish green", "vermillion", "reddish purple")
-    ]
+    cols = list(TOL_BRIGHT)
     with rc_context():
         ax = _axes(ax)
         for i, r in enumerate(results):
