@@ -47,7 +47,7 @@ def plot_ratio_study(study, ax=None):
         )
     ax.set_xlabel(r"heave-to-pitch frequency ratio $\omega_y/\omega_\alpha$ [-]")
     ax.set_ylabel(r"flutter speed $U_0$ [m/s]")
-    legend_outside(ax)
+    legend_outside(ax, side="below", ncol=2)
     ax.grid(alpha=0.3)
     return ax
 
