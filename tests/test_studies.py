@@ -201,3 +201,31 @@ def test_study4_det_A_divergence_agrees_with_eigenvalue_crossings(s4):
         assert np.all(np.isfinite(d)), c
         both = np.isfinite(e)
         np.testing.assert_allclose(d[both], e[both], atol=2e-4)
+
+
+def test_refinement_adds_midpoints_only_where_the_intervals_change():
+    # a fake sweep: stable (one interval ending in flutter) below 0.37, never stable above;
+    # the refinement bisects only the pair of samples around 0.37, at most `rounds` times
+    from types import SimpleNamespace
+
+    calls = []
+
+    def run(values):
+        calls.append(list(values))
+        pts = []
+        for v in values:
+            up = SimpleNamespace(kind="flutter")
+            ivs = (SimpleNamespace(lower=None, upper=up),) if v < 0.37 else ()
+            pts.append(SimpleNamespace(configuration="c", values=(float(v),), stable_intervals=ivs))
+        return SweepResult(("p",), ("c",), {}, pts, (1.0, 300.0))
+
+    res = studies._refined(run, [0.0, 0.25, 0.5, 0.75, 1.0], rounds=3)
+    assert calls[1:] == [[0.375], [0.3125], [0.34375]]  # one new value per round, bisecting
+    vals = [p.values[0] for p in res.points]
+    assert vals == sorted(vals) and len(vals) == 8
+    assert len(studies._refined(run, [0.0, 0.25, 0.5], rounds=0).points) == 3
+    # the default grid is refined, a grid given is not (unless asked)
+    assert studies._rounds(None, studies.RATIOS, studies.RATIOS) == studies.REFINE
+    assert studies._rounds(None, [1.0, 2.0], studies.RATIOS) == 0
+    with pytest.raises(ValueError, match="refine"):
+        studies._rounds(-1, [1.0], studies.RATIOS)
