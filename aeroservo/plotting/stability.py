@@ -13,7 +13,9 @@ from .style import (
     CROSSING_MARKERS,
     LABELS,
     MODE_STYLES,
+    context_handles,
     mark_clipped,
+    mark_context,
     mode_label,
     mode_style,
     rc_context,
@@ -113,7 +115,7 @@ def _nice_low(x):
     return e
 
 
-def _draw(result, ax_f, ax_d, hide_wake, scale, annotate=True):
+def _draw(result, ax_f, ax_d, hide_wake, scale, annotate=True, context=True):
     """Draw one result; returns (set of modes drawn, set of marks drawn)."""
     U, lam = result.U, result.eigenvalues
     modes = np.asarray(result.modes)
@@ -162,8 +164,13 @@ def _draw(result, ax_f, ax_d, hide_wake, scale, annotate=True):
         marks.add((c.kind, filled))
     if annotate:
         _list_crossings(result, ax_d)
+    if context and getattr(result, "parameter", "U") == "U":
+        for ax in (ax_f, ax_d):
+            mark_context(ax, "x")
+        marks.add("context")
     ax_d.axhline(0.0, color="k", lw=0.6)
     ax_d.set_ylim(lo, hi)
+    ax_d.set_xlim(U[0], U[-1])
     ax_f.set_yscale(scale)
     ax_f.set_ylim(f_lo, f_hi)
     return drawn, marks
@@ -265,6 +272,8 @@ def _handles(drawn, marks, n_points=None):
         h.append(Line2D([], [], label=rf"$\zeta$ leaves the axis ({lo:g} to {hi:g})", **tri))
     if "clipped f" in marks:
         h.append(Line2D([], [], label="frequency above the axis (clipped)", **tri))
+    if "context" in marks:
+        h.extend(context_handles())
     return h
 
 
@@ -411,8 +420,8 @@ def plot_stability_grid(
             holder.legend(handles=handles, loc="center", frameon=False, fontsize="small")
         elif side:
             fig.legend(handles=handles, loc="outside right upper", frameon=False)
-        else:  # as many columns as fit the width (a label is about 2.5 in wide)
-            ncol = max(1, min(4, len(handles), int(size[0] // 2.5)))
+        else:  # as many columns as fit the width (a label is up to 3.4 in wide)
+            ncol = max(1, min(4, len(handles), int(size[0] // 3.4)))
             fig.legend(handles=handles, loc="outside lower center", ncol=ncol, frameon=False)
         fig._aeroservo_legend_handles = handles
         if title:
