@@ -324,9 +324,13 @@ def json_text(data) -> str:
 
 
 def load_file_case(path):
-    """The :class:`~aeroservo.model.sectionfile.Case` of ``path``."""
-    from ..model.sectionfile import load_case
+    """The :class:`~aeroservo.files.Case` of ``path``, or the
+    :class:`~aeroservo.files.wing.WingCase` of a wing file (one with a ``[wing]`` table)."""
+    from ..files import load_case
+    from ..files.wing import is_wing_file, load_wing
 
+    if is_wing_file(path):
+        return load_wing(path)
     return load_case(path)
 
 
