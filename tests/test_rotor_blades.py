@@ -153,3 +153,26 @@ def test_windio_errors(tmp_path):
         read_windio_blade(bad, axes="x")
     with pytest.raises(ValueError, match="does not exist"):
         read_windio_blade(tmp_path / "none.yaml")
+
+
+def test_iea15_still_air_flutter_campbell_and_engine(path):
+    # the real blade with the wing's strips: the Campbell diagram's interpolated onset and the
+    # continuation engine's refined crossing agree (two algorithms on the same model); the
+    # value itself (about 1.6 x rated) has no published counterpart here (docs/rotor.md §4)
+    import warnings
+
+    from aeroservo.analysis.stability import stability
+    from aeroservo.files.windio import read_windio_blade
+    from aeroservo.model.rotor import rotor_aero_model
+
+    bd = read_windio_blade(path)
+    R = bd.rated_speed
+    m = rotor_aero_model(bd.table, n_modes=10, rated_speed=R, n_strips=20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        c = [x for x in stability(m, (0.2 * R, 3.0 * R), 60).crossings if x.direction == 1][0]
+    res = campbell(m, np.linspace(0.2 * R, 3.0 * R, 113), n_modes=8)
+    o = res.onsets[0]
+    assert c.kind == o["kind"] == "flutter"
+    np.testing.assert_allclose([o["Omega"], o["frequency"]], [c.value, c.frequency], rtol=5e-3)
+    np.testing.assert_allclose(o["ratio_to_rated"], o["Omega"] / R, rtol=1e-12)
