@@ -1,5 +1,6 @@
 """Real blades from public data: the NREL 5-MW (ElastoDyn deck shipped by pybmodes, read with
-openfast-io) and the IEA-15-240-RWT (windIO YAML shipped by windio), against a peer code.
+openfast-io), the IEA-15-240-RWT and IEA-22-280-RWT (windIO YAML shipped by windio), against a
+peer code.
 
 Independent sources: ``pybmodes`` (a blade modal finite-element code validated against NREL's
 BModes, run side by side on the same files, its own readers); the published NREL 5-MW blade
@@ -116,29 +117,36 @@ class TestIEA15:
         with pytest.raises(ValueError, match="exceeds max_coupling"):
             read_windio_blade(path, max_coupling=-1.0)
 
-    def test_against_pybmodes(self, path, schema):
-        import warnings
 
-        from pybmodes.campbell import campbell_sweep
-        from pybmodes.models import RotatingBlade
+@pytest.mark.parametrize(
+    "name, rated_rpm, rtol",
+    [("IEA-15-240-RWT.yaml", 7.56, 8e-3), pytest.param("IEA-22-280-RWT.yaml", 7.06, 1.2e-2, marks=pytest.mark.slow)  # 12 s],
+)
+def test_windio_blades_against_pybmodes(name, rated_rpm, rtol):
+    import warnings
 
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            peer = campbell_sweep(
-                RotatingBlade.from_windio(path, n_span=30), np.array([0.0, 7.56, 15.12]), 4
-            )
-        # pybmodes' windIO path puts the root on the rotation axis (hub radius 0): so here
-        t = schema.table.replace(hub_radius=0.0)
-        res = campbell(RotorModel(t, n_modes=6, n_elements=60), peer.omega_rpm * math.pi / 30)
-        assert res.names[:4] == list(peer.labels)
-        # differences: pybmodes' principal-axis decoupling and cg offset from the tension
-        # centre vs the compliance diagonal and the reference axis here (docs/rotor.md §7)
-        ours = res.frequencies[:, :4] / (2 * math.pi)
-        np.testing.assert_allclose(ours, peer.frequencies, rtol=8e-3)
-        # the stiffening from rest to twice rated agrees better than the frequencies
-        np.testing.assert_allclose(
-            ours / ours[0], peer.frequencies / peer.frequencies[0], rtol=2e-3
-        )
+    from pybmodes.campbell import campbell_sweep
+    from pybmodes.models import RotatingBlade
+
+    from aeroservo.files.windio import read_windio_blade
+
+    windio = pytest.importorskip("windIO")
+    file = pathlib.Path(windio.__file__).parent / "examples/turbine" / name
+    rpm = np.array([0.0, rated_rpm, 2 * rated_rpm])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        peer = campbell_sweep(RotatingBlade.from_windio(file, n_span=30), rpm, 4)
+    # pybmodes reads the schema's axes and puts the root on the rotation axis: so here
+    t = read_windio_blade(file, axes="schema").table.replace(hub_radius=0.0)
+    res = campbell(RotorModel(t, n_modes=6, n_elements=60), rpm * math.pi / 30)
+    assert res.names[:4] == list(peer.labels)
+    # differences: pybmodes' principal-axis decoupling and cg offset from the tension centre
+    # vs the compliance diagonal and the reference axis here, and the dropped flap-edge
+    # coupling (0.13 and 0.18 at most, docs/rotor.md §7)
+    ours = res.frequencies[:, :4] / (2 * math.pi)
+    np.testing.assert_allclose(ours, peer.frequencies, rtol=rtol)
+    # the stiffening from rest to twice rated agrees better than the frequencies
+    np.testing.assert_allclose(ours / ours[0], peer.frequencies / peer.frequencies[0], rtol=2e-3)
 
 
 def test_windio_errors(tmp_path):
