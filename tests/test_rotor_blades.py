@@ -120,7 +120,10 @@ class TestIEA15:
 
 @pytest.mark.parametrize(
     "name, rated_rpm, rtol",
-    [("IEA-15-240-RWT.yaml", 7.56, 8e-3), pytest.param("IEA-22-280-RWT.yaml", 7.06, 1.2e-2, marks=pytest.mark.slow)  # 12 s],
+    [
+        ("IEA-15-240-RWT.yaml", 7.56, 8e-3),
+        pytest.param("IEA-22-280-RWT.yaml", 7.06, 1.2e-2, marks=pytest.mark.slow),  # 12 s
+    ],
 )
 def test_windio_blades_against_pybmodes(name, rated_rpm, rtol):
     import warnings
