@@ -138,6 +138,40 @@ def _mac(a, b):
     return num / np.where(den > 0, den, 1.0)
 
 
+def _track(Y, cand, picked):
+    """Branch indices ``(k, n)`` from speed to speed by MAC and optimal assignment, and the
+    MAC of each step. With the same number of candidates at every speed the MAC matrices of
+    all steps are one batched product and a step whose best matches already form a
+    one-to-one map needs no assignment problem."""
+    k, n = len(cand), picked.size
+    idx = np.empty((k, n), dtype=int)
+    idx[0] = picked
+    macs = np.ones((max(k - 1, 0), n))
+    nc = {c.size for c in cand}
+    if len(nc) == 1 and k > 1:
+        C = np.stack(cand)  # (k, nc)
+        Yc = np.take_along_axis(Y, C[:, None, :], axis=2)
+        Yc = Yc / np.maximum(np.linalg.norm(Yc, axis=1, keepdims=True), 1e-300)
+        M = np.abs(np.einsum("kia,kib->kab", Yc[:-1].conj(), Yc[1:])) ** 2  # (k-1, nc, nc)
+        pos = np.searchsorted(C[0], picked) if np.all(np.diff(C[0]) > 0) else None
+        pos = np.array([int(np.flatnonzero(C[0] == p)[0]) for p in picked]) if pos is None else pos
+        for i in range(1, k):
+            Mi = M[i - 1][pos]
+            best = np.argmax(Mi, axis=1)
+            if np.unique(best).size != n:
+                _, best = linear_sum_assignment(-Mi)
+            macs[i - 1] = Mi[np.arange(n), best]
+            pos = best
+            idx[i] = C[i, pos]
+        return idx, macs
+    for i in range(1, k):
+        M = _mac(Y[i - 1][:, idx[i - 1]], Y[i][:, cand[i]])
+        r, c = linear_sum_assignment(-M)
+        idx[i, r] = cand[i][c]
+        macs[i - 1, r] = M[r, c]
+    return idx, macs
+
+
 def _onsets(Om, zeta, freqs, names, rated, tip):
     out = []
     for j, name in enumerate(names):
@@ -223,16 +257,7 @@ def campbell(
     names = [model.dof_names[r] for r in rows]
     order = np.argsort(np.abs(lam[0][picked]))
     picked, names = picked[order], [names[i] for i in order]
-    idx = np.empty((k, n), dtype=int)
-    idx[0] = picked
-    macs = np.ones((max(k - 1, 0), n))
-    for i in range(1, k):
-        prev = Y[i - 1][:, idx[i - 1]]
-        cur = Y[i][:, cand[i]]
-        M = _mac(prev, cur)
-        r, c = linear_sum_assignment(-M)
-        idx[i, r] = cand[i][c]
-        macs[i - 1, r] = M[r, c]
+    idx, macs = _track(Y, cand, picked)
     ev = np.take_along_axis(lam, idx, axis=1)
     freqs = ev.imag
     zeta = -ev.real / np.where(np.abs(ev) > 0, np.abs(ev), 1.0)
