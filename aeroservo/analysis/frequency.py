@@ -2,7 +2,7 @@
 
 For motion ``q = q̂ e^{st}`` the section with its flap modes, built-in controllers and
 actuators is ``D(s; U0) q̂ = 0`` with the dynamic matrix of
-:mod:`aeroservo.model.frequency_form` (T.123): structure, the loads with the wake as the
+:mod:`aeroservo.model.frequency_form` (T.127): structure, the loads with the wake as the
 lift deficiency ``w_eff = C(k) w_3/4`` at ``k = s b/(i U0)``, each controller's gains times
 its sensors' frequency rows and the actuators' ``λ_j/(λ_j - s)``.  ``C(k)`` is
 Theodorsen's exact function ``H₁⁽²⁾(k) / (H₁⁽²⁾(k) + i H₀⁽²⁾(k))`` or the rational one of an
@@ -15,7 +15,7 @@ the loads are ``F = U0² Q(k) q̂`` on ``s = iω``.
 
 *Flutter.*  At a fixed ``k``, ``U0 = s b/(i k)`` makes every term ``s^a U0^m`` a power of
 ``s`` and ``C(k)`` a constant: ``D`` times the actuators' denominators is a matrix
-polynomial in ``s`` (T.124), whose roots ``p`` (a companion linearization) are followed
+polynomial in ``s`` (T.128), whose roots ``p`` (a companion linearization) are followed
 over a grid in ``k``; a neutral point is a ``k`` where a root is purely imaginary with
 ``ω = Im p > 0`` (the determinant method, generalized to damping, controllers and any
 number of DOF; without controllers the quadratic eigenproblem

@@ -5,7 +5,7 @@ actuators (docs/theory.md §2-§4) are ``D(s; U0) q̂ = 0`` with
 
     D(s; U0) = s² M_s + s C_s + K_s - F(s; U0) - Σ_j k_ctrl,j a_j(s) β_set,j(s; U0)
 
-(T.123), the loads ``F = s² N_acc + s U0 N_rate + U0² N_disp + U0 C(k) n_w (s d_w + U0 e_w)ᵀ``
+(T.127), the loads ``F = s² N_acc + s U0 N_rate + U0² N_disp + U0 C(k) n_w (s d_w + U0 e_w)ᵀ``
 with the wake as the lift deficiency ``w_eff = C(k) w_3/4`` at ``k = s b / (i U0)``, the
 actuators ``a_j(s) = λ_j / (λ_j - s)`` (``λ_j = ln 0.5 / t½_j``; ``a_j = 1`` without lag)
 and each controller's command ``β_set,j = Σ_c w_c,j Σ_σ g_σ(U0) Y_σ(s; U0)``: its gains
@@ -115,7 +115,7 @@ def _laurent_gain(ctrl, model, signal):
 
 class FrequencyForm:
     """``D(s; U0)`` of a section :class:`~aeroservo.model.descriptor.Model` as a sum of
-    ``s^a U0^m`` terms (module notes, docs/theory.md (T.123)).
+    ``s^a U0^m`` terms (module notes, docs/theory.md (T.127)).
 
     Parameters
     ----------
@@ -210,7 +210,7 @@ class FrequencyForm:
 
     # ------------------------------------------------------------------ evaluation
     def matrix(self, U, s, C=None) -> np.ndarray:
-        """``D(s; U0)`` (T.123), ``C(k)`` at ``k = s b / (i U0)`` (``C(0) = 1``).
+        """``D(s; U0)`` (T.127), ``C(k)`` at ``k = s b / (i U0)`` (``C(0) = 1``).
 
         Parameters
         ----------
@@ -252,7 +252,7 @@ class FrequencyForm:
         """``D(s; U0 = s b/(i k))`` at a fixed reduced frequency ``k > 0``, times
         ``Π_lag (λ_j - s)`` (and ``det(sI - A_K)`` of a user controller), as
         ``(e, [N_0, N_1, ..])``: the coefficient matrices of a matrix polynomial in ``s``
-        from the power ``e`` up, docs/theory.md (T.124).
+        from the power ``e`` up, docs/theory.md (T.128).
 
         Its roots are those of ``det D``, the actuator poles ``λ_j`` (real, never neutral)
         and the user controller's poles; on ``s = iω`` with ``U0 = ωb/k`` real they are the
@@ -390,7 +390,7 @@ def _add(p, q):
 
 
 def section_frequency_matrix(model, U, s, C=None) -> np.ndarray:
-    """The frequency-domain dynamic matrix ``D(s; U0)`` of a section model, docs/theory.md (T.123).
+    """The frequency-domain dynamic matrix ``D(s; U0)`` of a section model, docs/theory.md (T.127).
 
     Structure, the loads with the lift deficiency ``C(k)`` at ``k = s b/(i U0)``, the
     actuators and every built-in controller's gains times its sensors' frequency rows.
