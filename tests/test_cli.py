@@ -16,7 +16,7 @@ import time
 import pytest
 
 from aeroservo.cli import main
-from aeroservo.model.sectionfile import example_path, load_case
+from aeroservo.files import example_path, load_case
 
 
 def test_stability_table_all_configurations(capsys, tmp_path):

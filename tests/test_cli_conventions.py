@@ -19,7 +19,7 @@ import sys
 
 import pytest
 
-from aeroservo.model.sectionfile import example_path, load_case
+from aeroservo.files import example_path, load_case
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REF = example_path("reference_heave")

@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from aeroservo.model.sectionfile import example_path
+from aeroservo.files import example_path
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REF = example_path("reference_heave")

@@ -443,30 +443,18 @@ def _unstable_at_start(r) -> list:
 def result_data(obj) -> dict:
     """JSON data of a result, with the units in the keys: the one serializer of the CLI.
 
-    A :class:`~aeroservo.analysis.continuation.Crossing` (``U_m_s`` or ``k``, ``kind``,
-    ``direction``, ``frequency_Hz``, ``mode``, ``eigenvalue``, ``resolved``), a
-    :class:`~aeroservo.analysis.continuation.StableInterval` (``lo_m_s``, ``hi_m_s``,
-    ``lower``, ``upper``), or a stability result or sweep point (its crossings, intervals,
+    A :class:`~aeroservo.analysis.continuation.Crossing` or
+    :class:`~aeroservo.analysis.continuation.StableInterval` is its own ``to_dict()``; a
+    stability result or sweep point (its crossings, intervals,
     modes unstable at the start and limits; the eigenvalue arrays left out), each built
     from the result's own ``to_dict()``.
     """
-    if hasattr(obj, "kind") and hasattr(obj, "eigenvalue"):  # a crossing
-        d = obj.to_dict()
-        out = {"U_m_s" if d.get("parameter", "U") == "U" else "k": d["value"]}
-        out.update(kind=d["kind"], direction=d["direction"])
-        out["frequency_Hz"] = d["frequency"] / (2 * math.pi)
-        out.update(mode=d["mode"], eigenvalue=complex(obj.eigenvalue), resolved=d["resolved"])
-        return out
-    if hasattr(obj, "lo") and hasattr(obj, "hi"):  # a stable interval
-        return {
-            "lo_m_s": obj.lo,
-            "hi_m_s": obj.hi,
-            "lower": None if obj.lower is None else result_data(obj.lower),
-            "upper": None if obj.upper is None else result_data(obj.upper),
-        }
-    out = {}
-    if hasattr(obj, "U_range"):
-        out["U_range_m_s"] = list(obj.U_range)
+    from ..analysis.continuation import Crossing, StableInterval
+
+    if isinstance(obj, (Crossing, StableInterval)):
+        return obj.to_dict()
+    d = obj.to_dict()
+    out = {k: d[k] for k in ("U_range_m_s", "branch_names") if k in d}
     out["crossings"] = [result_data(c) for c in obj.crossings]
     out["stable_intervals"] = [result_data(iv) for iv in obj.stable_intervals]
     out["unstable_at_start"] = [

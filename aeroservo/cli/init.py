@@ -21,7 +21,7 @@ def run(args) -> int:
     import os
 
     from .._io import atomic_write
-    from ..model.sectionfile import example_path, examples, template
+    from ..files import example_path, examples, template
     from ._common import _check_path
 
     if args.list:

@@ -35,7 +35,7 @@ KEY_UNITS = (
 def axis_label(param, path):
     """``'flap[1].f_fl [Hz]'`` of the key ``'flap[1].f_fl_Hz'``; a model path in SI units
     takes the unit of the file key that names the same field."""
-    from ..model.sectionfile import FILE_PARAMETERS
+    from ..files import FILE_PARAMETERS
 
     name = param
     if param == path:  # a model path: the unit of its file key of scale 1, if any
@@ -202,7 +202,7 @@ def run(args) -> int:
     case = run.case
     from ..analysis.stability import default_speed_range
     from ..analysis.sweeps import set_parameter, sweep
-    from ..model.sectionfile import model_parameter
+    from ..files import model_parameter
 
     path, scale = model_parameter(file_param)
     given = values  # in the file's units
