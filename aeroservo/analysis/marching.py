@@ -313,6 +313,29 @@ def march(
         osc = lam_all[lam_all.imag > 1e-9 * np.abs(lam_all)]
         near = osc[np.argmax(osc.real)]
     lam_c = critical_eigenvalue(model, U, near)
+    T, dt, t = _run_length(lam_all, lam_c, T, dt, fit_from)
+    x = _initial_state(model, sys, x0, lam_c)
+    if signal not in sys.output_labels:
+        raise ValueError(f"signal={signal!r} is not an output; choose one of {sys.output_labels}")
+    resp = ct.initial_response(sys, t, x, output=list(sys.output_labels).index(signal))
+    y = np.asarray(resp.outputs).reshape(-1)
+    tw, measured, s_env, w_env = _fit_response(model, U, t, y, dt, signal, fit_from, order)
+    return MarchingResult(
+        model.label,
+        float(U),
+        float(U_limit if U_limit is not None else U),
+        t,
+        y,
+        signal,
+        (float(tw[0]), float(tw[-1])),
+        lam_c,
+        measured,
+        complex(s_env, w_env),
+    )
+
+
+def _run_length(lam_all, lam_c, T, dt, fit_from):
+    """The duration, step and sample times of :func:`march` (its defaults where ``None``)."""
     if T is None:
         T = max(10.0 / max(abs(lam_c.real), 1e-6), 40 * 2 * math.pi / lam_c.imag)
         T = min(T, 400 * 2 * math.pi / lam_c.imag)
@@ -326,6 +349,11 @@ def march(
             f"T={T:g} s, dt={dt:g} s and fit_from={fit_from:g} leave fewer than 16 samples "
             "to fit: lengthen T or shorten dt"
         )
+    return T, dt, t
+
+
+def _initial_state(model, sys, x0, lam_c):
+    """The initial state of :func:`march` from its ``x0`` (``'pitch'``, ``'mode'`` or an array)."""
     names = list(sys.state_labels)
     # the pitch displacement, or a model's first displacement state if it has no pitch
     nq = len(model.dof_names)
@@ -344,10 +372,11 @@ def march(
         x = np.asarray(x0, dtype=float)
         if x.shape != (sys.nstates,):
             raise ValueError(f"x0 must have {sys.nstates} entries ({names}), got {x.shape}")
-    if signal not in sys.output_labels:
-        raise ValueError(f"signal={signal!r} is not an output; choose one of {sys.output_labels}")
-    resp = ct.initial_response(sys, t, x, output=list(sys.output_labels).index(signal))
-    y = np.asarray(resp.outputs).reshape(-1)
+    return x
+
+
+def _fit_response(model, U, t, y, dt, signal, fit_from, order):
+    """Fit the late part of the response: ``(fitted times, pencil σ + iω, envelope σ, ω)``."""
     i0 = int(fit_from * t.size)
     tw, yw = t[i0:], y[i0:]
     stride = max(1, tw.size // 1500)  # the pencil needs ~1000 samples, not 10⁵
@@ -364,18 +393,7 @@ def march(
     real = np.abs(lam.imag) <= 1e-6 * np.abs(lam)
     trend = np.real(np.exp(np.outer(tw - tw[0], lam[real])) @ amp[real]) if real.any() else 0.0
     s_env, w_env = envelope_estimate(tw, yw - trend)
-    return MarchingResult(
-        model.label,
-        float(U),
-        float(U_limit if U_limit is not None else U),
-        t,
-        y,
-        signal,
-        (float(tw[0]), float(tw[-1])),
-        lam_c,
-        measured,
-        complex(s_env, w_env),
-    )
+    return tw, measured, s_env, w_env
 
 
 # --------------------------------------------------------------------------------------------

@@ -246,6 +246,39 @@ def loads_case(text, path="<string>") -> Case:
             )
         )
     path = file_name("path", path)
+    src = Src(str(path), text)
+    data = _parse_toml(text, path)
+    top, name = _read_top(src, data)
+    if "section" not in data:
+        raise src.error("section", None, "missing: every file needs a [section] table")
+    section, nondim = _read_section(Table(src, "section", data["section"]))
+    flap, modes = read_flaps(src, data, section, nondim)
+    ind, acc = _read_aero(
+        Table(src, "aerodynamics", data["aerodynamics"]) if "aerodynamics" in data else None
+    )
+    ctrl, ctrl_tables = _read_controllers(src, data, section, flap, modes, ind, acc)
+    t_half = 0.0
+    if "actuator" in data:
+        t_half = _read_actuator(Table(src, "actuator", data["actuator"]), len(modes))
+    U_range, n = _read_sweep(src, data)
+    model_table = ctrl_tables[0] if len(ctrl_tables) == 1 else top
+    model = wrap(
+        model_table,
+        {"eps_p": "eps_p", "pressure": "eps_p"},
+        Model,
+        section,
+        flap,
+        indicial=ind,
+        controller=ctrl,
+        t_half=t_half,
+        acceleration_terms=acc,
+        name=name,
+    )
+    return Case(model, U_range, n, source=str(path))
+
+
+def _parse_toml(text, path):
+    """The TOML tables of ``text``; a syntax error names the file and line."""
     try:
         import tomllib
     except ModuleNotFoundError:  # pragma: no cover - Python 3.10
@@ -255,7 +288,6 @@ def loads_case(text, path="<string>") -> Case:
             raise ImportError(
                 "reading section files on Python 3.10 needs tomli: pip install tomli"
             ) from None
-    src = Src(str(path), text)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -264,6 +296,11 @@ def loads_case(text, path="<string>") -> Case:
         raise SectionFileError(
             f"{where}: not valid TOML: {exc}", path=str(path), line=int(m.group(1)) if m else None
         ) from None
+    return data
+
+
+def _read_top(src, data):
+    """The top-level keys: ``(top table, name)``; an unknown table is refused."""
     top = Table(src, "", data)
     for k, v in data.items():
         if isinstance(v, (dict, list)) and k not in TABLES and not (k == "name"):
@@ -273,13 +310,11 @@ def loads_case(text, path="<string>") -> Case:
     for k in TABLES:
         top.used.add(k)
     top.finish(allowed=("name", "format") + TABLES)
-    if "section" not in data:
-        raise src.error("section", None, "missing: every file needs a [section] table")
-    section, nondim = _read_section(Table(src, "section", data["section"]))
-    flap, modes = read_flaps(src, data, section, nondim)
-    ind, acc = _read_aero(
-        Table(src, "aerodynamics", data["aerodynamics"]) if "aerodynamics" in data else None
-    )
+    return top, name
+
+
+def _read_controllers(src, data, section, flap, modes, ind, acc):
+    """The ``[controller]`` table(s): ``(controller or tuple or None, their tables)``."""
     ctrl, ctrl_tables = None, []
     if "controller" in data:
         ctrl_tables, array = tables(src, data, "controller")
@@ -303,9 +338,11 @@ def loads_case(text, path="<string>") -> Case:
             ctrl = tuple(c for c in ctrls if c is not None) or None
         else:
             ctrl = ctrls[0]
-    t_half = 0.0
-    if "actuator" in data:
-        t_half = _read_actuator(Table(src, "actuator", data["actuator"]), len(modes))
+    return ctrl, ctrl_tables
+
+
+def _read_sweep(src, data):
+    """The ``[sweep]`` table: ``(U_range or None, n)``."""
     U_range, n = None, 200
     if "sweep" in data:
         sw = Table(src, "sweep", data["sweep"])
@@ -323,20 +360,7 @@ def loads_case(text, path="<string>") -> Case:
             if not hi > lo:
                 raise sw.err("U_max_m_s", f"must be > U_min_m_s = {lo:g}")
             U_range = (lo, hi)
-    model_table = ctrl_tables[0] if len(ctrl_tables) == 1 else top
-    model = wrap(
-        model_table,
-        {"eps_p": "eps_p", "pressure": "eps_p"},
-        Model,
-        section,
-        flap,
-        indicial=ind,
-        controller=ctrl,
-        t_half=t_half,
-        acceleration_terms=acc,
-        name=name,
-    )
-    return Case(model, U_range, n, source=str(path))
+    return U_range, n
 
 
 def load_case(path) -> Case:

@@ -483,13 +483,63 @@ def typical_section(
         Structural damping; must be 0.
 
     Returns
-
     -------
     section : Section
     flap : Flap or None
         The rigid hinged flap per radian, ``u = -b (ε - c)``, with (docs/theory.md §2)
         ``m_mod = I_β``, ``Ins = -m x_β``, ``Ims = c Ins - I_β / b²``; ``None`` without ``c``.
     """
+    _check_typical_parameters(
+        a=a,
+        x_alpha=x_alpha,
+        r_alpha2=r_alpha2,
+        mu=mu,
+        omega_h_ratio=omega_h_ratio,
+        c=c,
+        x_beta=x_beta,
+        r_beta2=r_beta2,
+        omega_beta_ratio=omega_beta_ratio,
+        b=b,
+        omega_alpha=omega_alpha,
+        rho=rho,
+        g=g,
+    )
+    m = mu * math.pi * rho * b**2
+    section = Section(
+        b=b,
+        eps_ea=a,
+        eps_cg=a + x_alpha,
+        m=m,
+        I_cg=m * b**2 * (r_alpha2 - x_alpha**2),
+        omega_y=omega_h_ratio * omega_alpha,
+        omega_alpha=omega_alpha,
+        rho=rho,
+    )
+    if c is None:
+        return section, None
+    return section, _typical_flap(
+        m, b, omega_alpha, c, x_beta=x_beta, r_beta2=r_beta2, omega_beta_ratio=omega_beta_ratio
+    )
+
+
+def _check_typical_parameters(
+    *,
+    a,
+    x_alpha,
+    r_alpha2,
+    mu,
+    omega_h_ratio,
+    c,
+    x_beta,
+    r_beta2,
+    omega_beta_ratio,
+    b,
+    omega_alpha,
+    rho,
+    g,
+):
+    """Check the arguments of :func:`typical_section` (the flap's own limits are checked by
+    :func:`_typical_flap`)."""
     for name, v in (("a", a), ("x_alpha", x_alpha), ("r_alpha2", r_alpha2), ("mu", mu)):
         check_scalar(name, v)
     for name, v in (("omega_h_ratio", omega_h_ratio), ("x_beta", x_beta), ("b", b)):
@@ -521,19 +571,10 @@ def typical_section(
             f"r_alpha2={r_alpha2} must exceed x_alpha**2={x_alpha**2} "
             "(positive inertia about the centre of gravity)"
         )
-    m = mu * math.pi * rho * b**2
-    section = Section(
-        b=b,
-        eps_ea=a,
-        eps_cg=a + x_alpha,
-        m=m,
-        I_cg=m * b**2 * (r_alpha2 - x_alpha**2),
-        omega_y=omega_h_ratio * omega_alpha,
-        omega_alpha=omega_alpha,
-        rho=rho,
-    )
-    if c is None:
-        return section, None
+
+
+def _typical_flap(m, b, omega_alpha, c, *, x_beta, r_beta2, omega_beta_ratio):
+    """The rigid hinged flap of :func:`typical_section` (docs/theory.md §2), per radian."""
     if r_beta2 is None or omega_beta_ratio is None:
         raise ValueError("a flap (c given) needs r_beta2 and omega_beta_ratio")
     check_in_open_interval("c", c, -1.0, 1.0, "the chord (-1, 1)")
@@ -548,4 +589,4 @@ def typical_section(
         Ins=Ins,
         Ims=c * Ins - I_beta / b**2,
     )
-    return section, flap
+    return flap
