@@ -457,6 +457,7 @@ def test_speeds_are_checked_once_at_the_public_boundary(monkeypatch):
     (the internal rows, sensor rows and descriptor take the checked array), and refuse a
     bad speed naming it."""
     import aeroservo.model.descriptor as desc
+    import aeroservo.model.section_outputs as outs
 
     m = reference_model("dp_08")
     calls = []
@@ -467,6 +468,7 @@ def test_speeds_are_checked_once_at_the_public_boundary(monkeypatch):
         return real(U)
 
     monkeypatch.setattr(desc, "as_speeds", counting)
+    monkeypatch.setattr(outs, "as_speeds", counting)  # the outputs part of the model
     for f in (m.descriptor, m.rows, m.state_scale, m.output_matrices):
         calls.clear()
         f([30.0, 60.0])

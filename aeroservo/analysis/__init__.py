@@ -1,10 +1,12 @@
 """The analysis layer: what is computed from a model.
 
 :mod:`~aeroservo.analysis.stability` (eigenvalue continuation over the flow speed: crossings,
-stable intervals), :mod:`~aeroservo.analysis.sweeps` (parameter studies),
+stable intervals), :mod:`~aeroservo.analysis.sweeps` (parameter studies, their result in
+:mod:`~aeroservo.analysis.sweep_result`),
 :mod:`~aeroservo.analysis.loci` (root locus over a gain, pole locus over the speed),
 :mod:`~aeroservo.analysis.tuning` (Ziegler-Nichols), :mod:`~aeroservo.analysis.gust`
-(turbulence and gust loads), :mod:`~aeroservo.analysis.marching` (time marching) and
+(gust loads; the wind inputs in :mod:`~aeroservo.analysis.turbulence`),
+:mod:`~aeroservo.analysis.marching` (time marching) and
 :mod:`~aeroservo.analysis.streamwise` (analyses of the streamwise-DOF section),
 :mod:`~aeroservo.analysis.frequency` (the frequency-domain flutter solution with exact or
 rational ``C(k)``) and :mod:`~aeroservo.analysis.modes` (flutter mode shapes, load spectra,
@@ -17,9 +19,11 @@ import importlib
 __all__ = [
     "stability",
     "sweeps",
+    "sweep_result",
     "loci",
     "tuning",
     "gust",
+    "turbulence",
     "marching",
     "streamwise",
     "frequency",

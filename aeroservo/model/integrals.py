@@ -19,10 +19,11 @@ Two evaluations are offered:
 
 * :func:`shape_integrals`, :func:`sensor_integrals` -- exact to rounding for polynomial shapes
   and spectrally (or double-exponentially) accurate for smooth ones (method below);
-* :func:`discretized_integrals`, :func:`discretized_sensor_integrals` -- the integrals on an
-  ``N``-point chord discretization in the manner of the 2010 paper (which needed 500-2000
-  points; the exact scheme is not published, see :func:`discretized_integrals`), for the
-  convergence study of how far such a discretization is from the exact values.
+* :func:`discretized_integrals`, :func:`discretized_sensor_integrals` (defined in
+  :mod:`~aeroservo.model.discrete_integrals`) -- the integrals on
+  an ``N``-point chord discretization in the manner of the 2010 paper (which needed 500-2000
+  points; the exact scheme is not published), for the convergence study of how far such a
+  discretization is from the exact values.
 
 Method of the exact evaluation
 ------------------------------
@@ -63,9 +64,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import check_in_open_interval, check_positive
+from .._checks import check_positive
 from ..errors import SingularSensorError
-from .shapes import CombinedShape, ModeShape, SampledShape
+from .discrete_integrals import discretized_integrals, discretized_sensor_integrals
+from .integral_results import SensorIntegrals, ShapeIntegrals, check_eps_p, check_shape
+from .shapes import CombinedShape, SampledShape
 
 __all__ = [
     "ShapeIntegrals",
@@ -80,9 +83,6 @@ __all__ = [
     "mode_sensor_integrals",
 ]
 
-#: Sensors closer than this to the hinge of a kinked shape are rejected (df_dydx is infinite).
-HINGE_EXCLUSION = 1e-9
-
 _GL_START = 64  # first Gauss-Legendre rule for the single integrals
 _GL_MAX = 4096
 _TS_START = 4  # first tanh-sinh level (step 2**-level)
@@ -91,98 +91,6 @@ _TOL_SINGLE = 1e-14
 _TOL_LOG = 1e-14
 _TOL_LOG_SAMPLED = 1e-9  # spline kinks at the samples cap the tanh-sinh accuracy (see below)
 _TS_MAX_SAMPLED = 7
-
-
-# --------------------------------------------------------------------------------------------
-# Results
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ShapeIntegrals:
-    """The shape integrals of docs/theory.md §3 (paper eqs. P.12-P.15), per unit flap coordinate.
-
-    Attributes
-    ----------
-    H_y : float
-        ``2 b ∫ ū √((1+ε)/(1-ε)) dε`` [m] (the paper's ``H_y = 2∫u √((1+ε)/(1-ε)) dε``).
-    H_dydx : float
-        ``2 ∫ u_x √((1+ε)/(1-ε)) dε``.
-    F_dydx, F_y : float
-        ``-2π ∫ u_x √(1-ε²) dε`` and ``-2π ∫ ū √(1-ε²) dε`` (the paper's ``F_{y,LE} = b F_y``).
-    G_dydx, G_y : float
-        ``-π ∫ u_x ε √(1-ε²) dε`` and ``-π ∫ ū ε √(1-ε²) dε`` (the paper's ``G_{y,LE} = b G_y``).
-    P_yy, P_xx : float
-        ``∫ ū f_y dε`` and ``∫ u_x f_dydx dε`` with ``f_g(ε) = ∫ g(ξ) Λ(ε, ξ) dξ``.
-
-    Notes
-    -----
-    For a rigid hinged flap ``u = -b (ε - c)`` these are Theodorsen's (NACA 496):
-    ``H_y = -b T11``, ``H_dydx = -2 T10``, ``F_y = -π T1``, ``F_dydx = -π T4``,
-    ``G_y = -π (T7 + c T1)``, ``G_dydx = (π/3)(1-c²)^{3/2}``, ``P_xx = T5``, ``P_yy = T3``.
-    """
-
-    H_y: float
-    H_dydx: float
-    F_dydx: float
-    F_y: float
-    G_dydx: float
-    G_y: float
-    P_yy: float
-    P_xx: float
-
-
-@dataclass(frozen=True)
-class SensorIntegrals:
-    """Sensor integrals at a chordwise pressure tap ``ε_p`` (docs/theory.md §3, in ``Δp`` of P.16).
-
-    Attributes
-    ----------
-    eps_p : float
-        Sensor position, ``-1 < ε_p < 1``.
-    f_y, f_dydx : float
-        ``∫ ū(ξ) Λ(ε_p, ξ) dξ`` and ``∫ u_x(ξ) Λ(ε_p, ξ) dξ`` (paper: ``f_{y,εp} = b f_y``).
-    df_y, df_dydx : float
-        ``∂f_y/∂ε`` and ``∂f_dydx/∂ε`` at ``ε_p``,
-        ``(2/√(1-ε_p²)) PV ∫ g(ξ) √(1-ξ²)/(ε_p - ξ) dξ`` for ``g = ū`` and ``g = u_x``.
-    """
-
-    eps_p: float
-    f_y: float
-    f_dydx: float
-    df_y: float
-    df_dydx: float
-
-
-# --------------------------------------------------------------------------------------------
-# Argument checks
-# --------------------------------------------------------------------------------------------
-
-
-def _check_shape(shape):
-    if not isinstance(shape, ModeShape):
-        raise TypeError(
-            f"shape must be an aeroservo.model.shapes.ModeShape, got {type(shape).__name__}"
-        )
-
-
-def _check_eps_p(shape, eps_p):
-    check_in_open_interval(
-        "eps_p",
-        eps_p,
-        -1.0,
-        1.0,
-        "the open chord (1/sqrt(1-eps_p^2) in the sensor integrals is singular at the "
-        "leading and trailing edges)",
-    )
-    eps_p = float(eps_p)
-    if shape.kinked and abs(eps_p - shape.eps_hp) <= HINGE_EXCLUSION:
-        raise SingularSensorError(
-            f"eps_p={eps_p!r} is at the hinge eps_hp={shape.eps_hp!r} of a kinked mode shape "
-            f"(its slope u_x jumps there), where df_dydx = d f_dydx/d eps is logarithmically "
-            f"infinite; place the sensor more than {HINGE_EXCLUSION:g} away from the hinge"
-        )
-    return eps_p
 
 
 def _cached(func):
@@ -541,7 +449,7 @@ def shape_integrals(shape, b) -> ShapeIntegrals:
     integrals and to the spline's own (algebraic) smoothness in ``P``.  Method: see the module
     docstring.  Results are cached on the (hashable, frozen) shape.
     """
-    _check_shape(shape)
+    check_shape(shape)
     check_positive("b", b)
     if isinstance(shape, CombinedShape):  # by linearity from its parts
         mi = mode_integrals([shape], b)
@@ -617,8 +525,8 @@ def sensor_integrals(shape, eps_p) -> SensorIntegrals:
     ``cot((φ-θ)/2) - cot((φ+θ)/2) = 2 sin θ / (cos θ - cos φ)``); the test suite checks both
     forms against finite differences of ``f_g``.
     """
-    _check_shape(shape)
-    eps_p = _check_eps_p(shape, eps_p)
+    check_shape(shape)
+    eps_p = check_eps_p(shape, eps_p)
     if isinstance(shape, CombinedShape):  # by linearity from its parts
         si = mode_sensor_integrals([shape], eps_p)
         return SensorIntegrals(
@@ -681,7 +589,7 @@ def _bases(shapes):
     """Distinct base shapes and the ``(n_modes, n_bases)`` combination matrix."""
     bases, rows = [], []
     for shape in shapes:
-        _check_shape(shape)
+        check_shape(shape)
         row = {}
         for c, base in _parts(shape):
             k = next((i for i, o in enumerate(bases) if o is base or o == base), None)
@@ -850,145 +758,3 @@ def mode_sensor_integrals(shapes, eps_p) -> SensorIntegrals:
     )
     v = T @ vals
     return SensorIntegrals(float(eps_p), v[:, 0], v[:, 1], v[:, 2], v[:, 3])
-
-
-# --------------------------------------------------------------------------------------------
-# Public: the paper's N-point discretization
-# --------------------------------------------------------------------------------------------
-
-
-def _log_model_panel(eps, lo, hi):
-    """``∫_lo^hi [2 ln|ξ - ε| - 2 ln(2(1-ε²))] dξ`` for ``lo <= ε <= hi`` (self-panel of Λ)."""
-
-    def F(z):
-        return z * np.log(z) - z if z > 0.0 else 0.0
-
-    return 2.0 * (F(hi - eps) + F(eps - lo)) - 2.0 * (hi - lo) * math.log(2.0 * (1.0 - eps * eps))
-
-
-def _kernel(eps, xi):
-    """``Λ(ε, ξ)`` (docs/theory.md §3), broadcasting; ``-inf`` at ``ξ = ε``."""
-    a = 1.0 - eps * xi
-    r = np.sqrt(1.0 - eps * eps) * np.sqrt(1.0 - xi * xi)
-    # (a - r)(a + r) = (ε - ξ)²: no cancellation in the numerator near ξ = ε
-    return 2.0 * np.log(np.abs(eps - xi)) - 2.0 * np.log(a + r)
-
-
-def _panels(n_points):
-    if not (isinstance(n_points, (int, np.integer)) and n_points >= 2):
-        raise ValueError(f"n_points must be an integer >= 2, got {n_points!r}")
-    n = int(n_points)
-    delta = 2.0 / n
-    centres = -1.0 + delta * (np.arange(n) + 0.5)
-    return centres, delta
-
-
-def discretized_integrals(shape, b, n_points) -> ShapeIntegrals:
-    """The shape integrals on an ``N``-point chord discretization (the paper's way).
-
-    Scheme (a plausible reconstruction of what the 2010 paper did; it states only that 500-2000
-    chord points were needed): the chord ``[-1, 1]`` is cut into ``N = n_points`` equal panels
-    of width ``Δ = 2/N`` with collocation points at the panel centres ``ε_i`` (the midpoint
-    rule, which never samples the ``1/√(1∓ε)`` end singularities).  ``ū`` and ``u_x`` are taken
-    at the centres, so a hinge inside a panel is not resolved.
-
-    * single integrals: ``Σ_i g(ε_i) W_i`` with the weights ``√((1+ε)/(1-ε))``,
-      ``√(1-ε²)``, ``ε√(1-ε²)`` of docs/theory.md §3 integrated exactly over each panel
-      (product midpoint rule, so that the trailing-edge ``1/√(1-ε)`` singularity is
-      integrated, not sampled: antiderivatives ``arcsin ε - √(1-ε²)``,
-      ``(ε√(1-ε²) + arcsin ε)/2`` and ``-(1-ε²)^{3/2}/3``);
-    * ``P = Σ_i Σ_j g1(ε_i) g2(ε_j) K_ij`` with ``K_ij = Δ² Λ(ε_i, ε_j)`` off the diagonal and,
-      on the (log-singular) diagonal, ``K_ii = Δ ∫_panel [2 ln|ξ-ε_i| - 2 ln(2(1-ε_i²))] dξ =
-      Δ² [2 ln(Δ/2) - 2 - 2 ln(2(1-ε_i²))]``: the local logarithmic model of ``Λ`` integrated
-      analytically over the self-panel (``Λ(ε, ξ) → 2 ln|ξ-ε| - 2 ln(2(1-ε²))`` as ``ξ → ε``).
-
-    Parameters
-    ----------
-    shape : ModeShape
-    b : float
-        Half chord [m], > 0.
-    n_points : int
-        Number of chord points ``N`` (the paper: 50 ... 2000).
-
-    Returns
-    -------
-    ShapeIntegrals
-    """
-    _check_shape(shape)
-    check_positive("b", b)
-    e, delta = _panels(n_points)
-    ub, ux = shape.u(e), shape.du(e)
-    edges = np.clip(np.r_[e - 0.5 * delta, 1.0], -1.0, 1.0)
-    root = np.sqrt(1.0 - edges**2)
-    wH = np.diff(np.arcsin(edges) - root)
-    wF = np.diff(0.5 * (edges * root + np.arcsin(edges)))
-    wG = np.diff(-(root**3) / 3.0)
-    on = e > shape.eps_hp
-    ef, ubf, uxf = e[on], ub[on], ux[on]
-    with np.errstate(divide="ignore"):  # the diagonal is -inf; replaced below
-        K = _kernel(ef[:, None], ef[None, :])
-    np.fill_diagonal(K, 2.0 * math.log(0.5 * delta) - 2.0 - 2.0 * np.log(2.0 * (1.0 - ef * ef)))
-    K *= delta * delta
-    return ShapeIntegrals(
-        H_y=float(2.0 * b * ub @ wH),
-        H_dydx=float(2.0 * ux @ wH),
-        F_dydx=float(-2.0 * math.pi * ux @ wF),
-        F_y=float(-2.0 * math.pi * ub @ wF),
-        G_dydx=float(-math.pi * ux @ wG),
-        G_y=float(-math.pi * ub @ wG),
-        P_yy=float(ubf @ K @ ubf),
-        P_xx=float(uxf @ K @ uxf),
-    )
-
-
-def discretized_sensor_integrals(shape, eps_p, n_points) -> SensorIntegrals:
-    """Sensor integrals on the ``N``-point chord discretization (the paper's way).
-
-    Same panels and centres ``ε_j`` as :func:`discretized_integrals`, ``g = ū`` or ``u_x``:
-
-    * ``f_g(ε_p) = Σ_j g(ε_j) Λ(ε_p, ε_j) Δ``, except that for the panel ``j*`` whose centre
-      is nearest to ``ε_p`` the analytic integral of the local log model
-      ``2 ln|ξ-ε_p| - 2 ln(2(1-ε_p²))`` over the panel replaces ``Λ Δ``;
-    * ``∂f_g/∂ε = (2/√(1-ε_p²)) PV ∫ h(ξ)/(ε_p-ξ) dξ``, ``h = g √(1-ξ²)``, by singularity
-      subtraction over the flap ``[ε_hp, 1]``:
-      ``Σ_{j on flap, j ≠ j*} (h_j - h(ε_p)) Δ/(ε_p - ε_j) + h(ε_p) ln|(ε_p - ε_hp)/(ε_p - 1)|``
-      (``h(ε_p) = 0`` off the flap, where it is a plain midpoint sum).
-
-    Parameters
-    ----------
-    shape : ModeShape
-    eps_p : float
-        ``-1 < ε_p < 1``; for a kinked shape not within 1e-9 of the hinge.
-    n_points : int
-
-    Returns
-    -------
-    SensorIntegrals
-    """
-    _check_shape(shape)
-    eps_p = _check_eps_p(shape, eps_p)
-    e, delta = _panels(n_points)
-    ub, ux = shape.u(e), shape.du(e)
-    with np.errstate(divide="ignore"):  # a centre at eps_p: replaced below
-        lam = _kernel(eps_p, e) * delta
-    j = int(np.argmin(np.abs(e - eps_p)))  # the (log-singular) self panel
-    lo, hi = e[j] - 0.5 * delta, e[j] + 0.5 * delta
-    lam[j] = _log_model_panel(min(max(eps_p, lo), hi), lo, hi)
-    on = e > shape.eps_hp  # flap panels, without the self panel
-    on[j] = False
-    c = np.zeros_like(e)
-    c[on] = delta / (eps_p - e[on])  # midpoint weights of 1/(eps_p - xi)
-    s = math.sqrt(1.0 - eps_p * eps_p)
-    log_term = math.log(abs((eps_p - shape.eps_hp) / (eps_p - 1.0)))
-    df = []
-    for g, g_p in ((ub, shape.u(np.array([eps_p]))[0]), (ux, shape.du(np.array([eps_p]))[0])):
-        h, h_p = g * np.sqrt(1.0 - e * e), g_p * s  # h_p = 0 off the flap
-        pv = c @ (h - h_p) + (h_p * log_term if h_p != 0.0 else 0.0)
-        df.append(2.0 / s * pv)
-    return SensorIntegrals(
-        eps_p=eps_p,
-        f_y=float(ub @ lam),
-        f_dydx=float(ux @ lam),
-        df_y=float(df[0]),
-        df_dydx=float(df[1]),
-    )
