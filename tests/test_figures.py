@@ -464,7 +464,7 @@ def test_stability_grid_legend_fits_the_figure(results, count):
 
 
 def test_several_flap_modes_are_told_apart(tmp_path):
-    from aeroservo.model.sectionfile import example_path, load_case
+    from aeroservo.files import example_path, load_case
 
     res = stability(load_case(example_path("two_flap_modes")).model, (1, 300), 100)
     fig = Figure(layout="constrained")

@@ -82,7 +82,7 @@ def test_theodorsen_function_and_aerodynamic_matrix():
 
 
 def _two_flap_file():
-    from aeroservo.model.sectionfile import example_path, load_case
+    from aeroservo.files import example_path, load_case
 
     return load_case(example_path("two_flap_modes")).model
 

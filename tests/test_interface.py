@@ -214,7 +214,7 @@ def test_per_flap_lags_and_weighted_controller_match_the_block_assembly():
 def _two_flap_case():
     import importlib.resources
 
-    from aeroservo.model.sectionfile import load_case
+    from aeroservo.files import load_case
 
     return load_case(str(importlib.resources.files("aeroservo") / "data" / "two_flap_modes.toml"))
 

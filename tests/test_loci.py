@@ -161,7 +161,7 @@ def test_gain_locus_is_the_continuation_engine():
 
 @pytest.fixture(scope="module")
 def two_flaps():
-    from aeroservo.model.sectionfile import example_path, load_case
+    from aeroservo.files import example_path, load_case
 
     return load_case(example_path("two_flap_modes")).model  # Δp on mode 0, AoA on mode 1
 

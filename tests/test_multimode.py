@@ -230,7 +230,7 @@ def test_flutter_mode_of_two_modes_tends_to_the_one_mode_shape():
 
 
 def _two_flap_file():
-    from aeroservo.model.sectionfile import example_path, load_case
+    from aeroservo.files import example_path, load_case
 
     return load_case(example_path("two_flap_modes")).model
 

@@ -285,8 +285,8 @@ def test_one_tolerance_convention_and_json():
 def test_set_parameter_on_one_of_several_modes_controllers_and_lags():
     import dataclasses
 
+    from aeroservo.files import example_path, load_case, model_parameter
     from aeroservo.model.descriptor import Model
-    from aeroservo.model.sectionfile import example_path, load_case, model_parameter
 
     m = load_case(example_path("two_flap_modes")).model
     f0, f1 = m.flap.modes

@@ -96,7 +96,7 @@ def test_dp_loop_of_two_flaps_with_aoa_closed():
     gain continuation against control.margin of the same loop, and against the speed sweep
     (descriptor pencil, another route) of the model with only the Δp gain times K_u, which
     must lose stability exactly at the tuning speed."""
-    from aeroservo.model.sectionfile import example_path, load_case
+    from aeroservo.files import example_path, load_case
 
     model = load_case(example_path("two_flap_modes")).model
     ug = tuning.ultimate_gain(model, U, loop="dp")

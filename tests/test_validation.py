@@ -258,7 +258,7 @@ def test_cli_validate_quick(capsys):
 
 # ------------------------------------------------------------------ several flap modes
 def _two_flap_file():
-    from aeroservo.model.sectionfile import example_path, load_case
+    from aeroservo.files import example_path, load_case
 
     return load_case(example_path("two_flap_modes")).model
 
