@@ -54,6 +54,11 @@ from aeroservo.paper.reference import reference_model, reference_section
 
 LIMIT = 30.0  # seconds for one call
 
+#: The tests of random models run with every warning an error: a random model that makes
+#: numpy, scipy or python-control warn is a finding, not noise.  Where a test expects a
+#: warning of its own (an unresolved crossing on a coarse grid) it says so in the test.
+RANDOM_MODEL_WARNINGS = pytest.mark.filterwarnings("error")
+
 
 def _call(f, *args, bad=None, kind=None, **kwargs):
     """Call ``f``; if ``bad`` is set, demand ``kind`` naming it; return the result or None."""
@@ -392,6 +397,7 @@ def models(draw, controlled=None):
     )
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(12)
 @given(st.data())
 def test_model(data):
@@ -443,6 +449,7 @@ def _stability_properties(model, r):
 STAB_BAD = {"n": st.sampled_from([2, 1, -5, 2.5])}
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(8)
 @given(st.data())
 def test_stability(data):
@@ -474,6 +481,7 @@ def test_stability(data):
         _stability_properties(model, r)
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(3)
 @given(st.data())
 def test_sweep(data):
@@ -496,6 +504,7 @@ def test_sweep(data):
             assert abs(got - want) <= 1e-3, (v, got, want)
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(6)
 @given(st.data())
 def test_root_locus(data):
@@ -516,6 +525,7 @@ def test_root_locus(data):
     assert np.all(dist <= 1e-7 * (np.abs(lam).max() + 1)), dist
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(6)
 @given(st.data())
 def test_ultimate_gain(data):
@@ -545,6 +555,7 @@ def test_ultimate_gain(data):
     assert below.real.max() < 0 < above.real.max(), (below.real.max(), above.real.max())
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(4)
 @given(st.data())
 def test_gust(data):
@@ -578,6 +589,7 @@ def test_gust(data):
     assert (bad in msg) or (bad == "U" and "U0" in msg), msg
 
 
+@RANDOM_MODEL_WARNINGS
 @examples(3)
 @given(st.data())
 def test_march(data):
@@ -656,6 +668,13 @@ ENGINE_CASES = [
 @pytest.mark.parametrize("func, param, value, kind", ENGINE_CASES)
 def test_engine_rejects(func, param, value, kind):
     """Bad arguments of stability, sweep and root_locus: the error names the parameter."""
+    # imports and the reference models outside the time limit: a cold import of
+    # python-control (several seconds) is not the engine's argument check, and an import
+    # interrupted by the alarm leaves a half-initialized module behind for the next test
+    import aeroservo.analysis.loci  # noqa: F401
+    import aeroservo.analysis.sweeps  # noqa: F401
+
+    reference_model("heave"), reference_model("flap")
     with time_limit(4), pytest.raises((TypeError, ValueError)) as info:
         _engine_call(func, param, value)
     name = {"values": "flap.omega_fl", "U": "U0", "U_range": "U_max"}.get(param, param)
