@@ -30,6 +30,29 @@ def file_name(name, value):
     return value
 
 
+def parse_toml(text, path):
+    """The TOML tables of ``text`` (a dict); a syntax error is a ``SectionFileError`` naming
+    the file and line."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+        try:
+            import tomli as tomllib
+        except ModuleNotFoundError:
+            raise ImportError(
+                "reading section files on Python 3.10 needs tomli: pip install tomli"
+            ) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        m = re.search(r"line (\d+)", str(exc))
+        where = f"{path}:{m.group(1)}" if m else str(path)
+        raise SectionFileError(
+            f"{where}: not valid TOML: {exc}", path=str(path), line=int(m.group(1)) if m else None
+        ) from None
+    return data
+
+
 class Src:
     """The text of a file, to point errors at a line."""
 

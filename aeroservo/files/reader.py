@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from dataclasses import replace
 
 from ..errors import SectionFileError
@@ -19,7 +18,7 @@ from ..model.descriptor import Model
 from ..model.section import Section, typical_section
 from ..model.sensors import constant_pressure_point
 from ._flaps import read_flaps, tables
-from ._source import CHORD, NONNEG, POS, Src, Table, file_name, wrap
+from ._source import CHORD, NONNEG, POS, Src, Table, file_name, parse_toml, wrap
 from .schema import CONTROLLERS, INDICIAL_ALIASES, NAMED_INDICIAL, TABLES, Case
 
 __all__ = ["load_case", "loads_case"]
@@ -247,7 +246,7 @@ def loads_case(text, path="<string>") -> Case:
         )
     path = file_name("path", path)
     src = Src(str(path), text)
-    data = _parse_toml(text, path)
+    data = parse_toml(text, path)
     top, name = _read_top(src, data)
     if "section" not in data:
         raise src.error("section", None, "missing: every file needs a [section] table")
@@ -275,28 +274,6 @@ def loads_case(text, path="<string>") -> Case:
         name=name,
     )
     return Case(model, U_range, n, source=str(path))
-
-
-def _parse_toml(text, path):
-    """The TOML tables of ``text``; a syntax error names the file and line."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-        try:
-            import tomli as tomllib
-        except ModuleNotFoundError:
-            raise ImportError(
-                "reading section files on Python 3.10 needs tomli: pip install tomli"
-            ) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        m = re.search(r"line (\d+)", str(exc))
-        where = f"{path}:{m.group(1)}" if m else str(path)
-        raise SectionFileError(
-            f"{where}: not valid TOML: {exc}", path=str(path), line=int(m.group(1)) if m else None
-        ) from None
-    return data
 
 
 def _read_top(src, data):
