@@ -258,6 +258,8 @@ def models(draw):
         k = draw(st.integers(4, 9))
         eps = np.linspace(eps_hp, 1.0, k)
         vals = [0.0] + draw(st.lists(_f(-0.5, 0.5), min_size=k - 1, max_size=k - 1))
+        if not any(vals[1:]):  # a flap that does not move is refused by SampledShape
+            vals[-1] = -0.5
         shape = SampledShape(tuple(eps), tuple(vals))
     flap = _random_flap(draw, shape, section)
     ctrl_kind = draw(st.sampled_from(["none", "heave", "aoa", "dp"]))
