@@ -7,7 +7,10 @@ is allowed.  Warnings are raised where the tool cannot be sure of an answer.
 
 from __future__ import annotations
 
+import numpy as np
+
 __all__ = [
+    "plain",
     "AeroservoWarning",
     "UnresolvedCrossingWarning",
     "DegenerateModelWarning",
@@ -16,6 +19,27 @@ __all__ = [
     "UnstableError",
     "SectionFileError",
 ]
+
+
+def plain(value) -> str:
+    """``value`` as a message shows it: numbers plain (``0.3``, never ``np.float64(0.3)``),
+    arrays and sequences as lists of plain numbers, anything else by its ``repr``.
+
+    Parameters
+    ----------
+    value : object
+        A number, an array, a list or tuple, or anything else.
+    """
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, list):
+        return "[" + ", ".join(plain(v) for v in value) + "]"
+    if isinstance(value, tuple):
+        inner = ", ".join(plain(v) for v in value)
+        return f"({inner},)" if len(value) == 1 else f"({inner})"
+    return repr(value)
 
 
 class AeroservoWarning(UserWarning):

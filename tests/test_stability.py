@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from aeroservo.analysis.stability import eigenvalues, stability
+from aeroservo.analysis.stability import eigenvalues, stability, stability_many
 from aeroservo.model.aerodynamics import JONES
 from aeroservo.model.descriptor import Model
+from aeroservo.model.interface import ModelBase
 from aeroservo.model.section import typical_section
 from aeroservo.paper.reference import CONFIGURATIONS, reference_model
 
@@ -137,14 +138,79 @@ def test_summary_and_plot(reference_results):
         (dict(U_range=(50.0, 50.0)), "empty"),
         (dict(U_range=(80.0, 20.0)), "empty"),
         (dict(U_range=(-1.0, 20.0)), "empty"),
-        (dict(U_range=(1.0, float("inf"))), "U_max"),
+        (dict(U_range=(1.0, float("inf"))), "U_range must be finite"),
         (dict(n=2), "n="),
-        (dict(speeds=[1.0, 3.0, 2.0]), "increasing"),
+        (dict(speeds=[1.0, 3.0, 2.0]), r"speeds must increase: speeds\[1\] = 3.0"),
+        (dict(speeds=[1, float("nan"), 200]), r"speeds must be finite: speeds\[1\] = nan"),
+        (dict(speeds=[0.0, 1.0, 2.0]), r"speeds must be > 0 m/s: speeds\[0\] = 0.0"),
+        (dict(speeds=[[1.0, 2.0], [3.0, 4.0]]), "speeds must be a 1-D array"),
+        (dict(U_range=(np.float64(0.3), np.float64("nan"))), r"got \(0.3, nan\) m/s"),
+        (dict(U_range=(1.0, 300.0), n=np.float64(2.5)), "n=2.5 must"),
+        (dict(xtol_rel=np.float64(3.0)), "xtol_rel=3.0 must"),
     ],
 )
 def test_bad_sweep_input(kwargs, match):
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ValueError, match=match) as info:
         stability(reference_model("flap"), **kwargs)
+    assert "np.float64" not in str(info.value)  # plain numbers in messages
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(U_range=5.0), "U_range must be two real numbers"),
+        (dict(U_range=("a", 3.0)), "U_range must be two real numbers"),
+        (dict(speeds="abc"), "speeds must be a real number"),
+    ],
+)
+def test_bad_sweep_input_kind(kwargs, match):
+    with pytest.raises(TypeError, match=match):
+        stability(reference_model("flap"), **kwargs)
+
+
+@pytest.mark.parametrize("model", [None, 42, "heave", object()])
+def test_not_a_model_is_refused_naming_the_contract(model):
+    with pytest.raises(TypeError, match="model must be an object implementing") as info:
+        stability(model, (1.0, 300.0), 10)
+    assert "aeroservo.model.interface.AeroelasticModel" in str(info.value)
+    with pytest.raises(TypeError, match=r"models\[1\] must be an object"):
+        stability_many([reference_model("flap"), model], (1.0, 300.0), 10)
+
+
+class _Broken(ModelBase):
+    """A contract-shaped model whose matrices are bad: NaN, or its evaluation fails."""
+
+    label, dof_names = "broken", ("y",)
+    state_names, state_groups, input_names = ["y_dot", "y"], ["heave", "heave"], ()
+
+    def __init__(self, how):
+        self.how = how
+
+    def descriptor(self, U):
+        U = np.atleast_1d(U)
+        if self.how == "raises":
+            return self.missing_attribute
+        E = np.broadcast_to(np.eye(2), (U.size, 2, 2)).copy()
+        A = np.broadcast_to(np.array([[-0.1, -1.0], [1.0, 0.0]]), (U.size, 2, 2)).copy()
+        if self.how == "nan":
+            A[:, 0, 1] = np.nan
+        return E, A, np.zeros((U.size, 2, 0))
+
+    def state_scale(self, U):
+        return np.ones((np.size(U), 2))
+
+    def replace(self, **changes):
+        return self
+
+
+def test_a_model_with_bad_matrices_is_refused_before_work():
+    assert stability(_Broken("ok"), (1.0, 10.0), 5).stable_intervals  # the shape works
+    with pytest.raises(ValueError, match="'broken': its matrix A at U = 1 m/s has 1 entries"):
+        stability(_Broken("nan"), (1.0, 10.0), 5)
+    with pytest.raises(TypeError, match="cannot be evaluated .* raised AttributeError"):
+        stability(_Broken("raises"), (1.0, 10.0), 5)
+    with pytest.raises(ValueError, match="U_range must be given for 'broken'"):
+        stability(_Broken("ok"))
 
 
 # ------------------------------------------------------------------ branch identity
@@ -153,7 +219,7 @@ def _hodges_pierce():
     import re
 
     import aeroservo
-    from aeroservo.model.sectionfile import load_case
+    from aeroservo.files import load_case
 
     path = pathlib.Path(aeroservo.__file__).parent / "data" / "hodges_pierce.toml"
     text = path.read_text(encoding="utf-8")

@@ -31,17 +31,20 @@ evaluation and the closed-form derivative), ``divergence_speed()`` and
 
 from __future__ import annotations
 
+import inspect
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .._checks import as_speeds, check_speed_range
+from .._checks import as_speeds, check_real, check_speed_range
 from .._io import to_jsonable
 from .._linalg import equilibrated_cond
-from ..errors import UnresolvedCrossingWarning
+from ..errors import UnresolvedCrossingWarning, plain
 from ..model.descriptor import Model
 from ..model.diagnostics import prefetch_speed_reasons, warn_degeneracies
+from ..model.interface import REQUIRED
 from .continuation import (
     DEFAULT_N,
     NEUTRAL_TOL,
@@ -231,7 +234,7 @@ def eigenvalues(model, U):
     U : array_like
         Flow speeds [m/s].
     """
-    E, A = _pencil(model)(as_speeds(U))[:2]
+    E, A = _pencil(check_model(model))(as_speeds(U))[:2]
     return np.linalg.eigvals(np.linalg.solve(E, A))
 
 
@@ -243,7 +246,7 @@ def speed_problem(model) -> Problem:
     model : Model
         Any object with the interface of the module notes.
     """
-    pencil = _pencil(model)
+    pencil = _pencil(check_model(model))
     nq = len(model.dof_names)
     groups = tuple(model.state_groups)
     n = len(groups)
@@ -352,16 +355,114 @@ def _extreme_entry(model, U):
     )
 
 
+def _check_range(U_range):
+    """``U_range`` as ``(U_min, U_max)`` floats: TypeError unless two real numbers,
+    ValueError unless ``0 < U_min < U_max``, both finite (the message names ``U_range``)."""
+    try:
+        pair = tuple(U_range)
+        if len(pair) != 2:
+            raise ValueError
+        lo, hi = (float(check_real("U_range", v)) for v in pair)
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"U_range must be two real numbers (U_min, U_max) in m/s, got {plain(U_range)}"
+        ) from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"U_range must be finite, got {plain(U_range)} m/s")
+    if not (0 < lo < hi):
+        raise ValueError(
+            f"U_range={plain(U_range)} m/s is empty or invalid: need 0 < U_min < U_max"
+        )
+    return check_speed_range(lo, hi)
+
+
+def _check_speeds(speeds):
+    """``speeds`` as a 1-D float array, checked (module notes of :func:`stability`)."""
+    U = check_real("speeds", speeds)
+    if U.ndim != 1 or U.size < 3:
+        raise ValueError(
+            f"speeds must be a 1-D array of at least 3 speeds [m/s], got shape {U.shape}"
+        )
+    for what, bad in (("finite", ~np.isfinite(U)), ("> 0 m/s", ~(U > 0))):
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ValueError(f"speeds must be {what}: speeds[{i}] = {plain(U[i])} in {plain(U)}")
+    if np.any(np.diff(U) <= 0):
+        i = int(np.argmax(np.diff(U) <= 0))
+        raise ValueError(
+            f"speeds must increase: speeds[{i}] = {plain(U[i])} >= "
+            f"speeds[{i + 1}] = {plain(U[i + 1])}"
+        )
+    return U
+
+
 def _speed_grid(U_range, n, speeds):
     """The starting speeds and their checked range ``(U_min, U_max)``: ``speeds`` itself,
     or ``n`` speeds evenly over ``U_range``."""
     if speeds is None:
-        rng = check_speed_range(*U_range)
+        rng = _check_range(U_range)
         return np.linspace(*rng, check_grid_size(n)), rng
-    U = np.asarray(speeds, dtype=float)
-    if U.ndim != 1 or U.size < 3 or np.any(np.diff(U) <= 0):
-        raise ValueError("speeds must be a 1-D increasing array of at least 3 speeds")
-    return U, check_speed_range(U[0], U[-1])
+    U = _check_speeds(speeds)
+    return U, check_speed_range(float(U[0]), float(U[-1]))
+
+
+#: What :func:`stability` calls of a model: the contract's required members and these.
+NEEDS = REQUIRED + ("pencil", "divergence_speed", "reversal_speed")
+
+
+def check_model(model, name="model"):
+    """Raise a TypeError unless ``model`` has every member :func:`stability` calls
+    (:data:`NEEDS`), naming ``name``, what is missing and what is allowed.
+
+    Parameters
+    ----------
+    model : object
+        The argument to check.
+    name : str
+        The parameter's name in the message.
+    """
+    missing = [a for a in NEEDS if inspect.getattr_static(model, a, _MISSING) is _MISSING]
+    if missing:
+        raise TypeError(
+            f"{name} must be an object implementing "
+            "aeroservo.model.interface.AeroelasticModel (e.g. asv.reference_model('heave'), "
+            f"a section file's model, or a class inheriting ModelBase), got {plain(model)} "
+            f"({type(model).__name__}), which lacks {', '.join(missing)}"
+        )
+    return model
+
+
+_MISSING = object()
+
+
+def _check_evaluates(model, problem, rng, name="model"):
+    """Raise unless the model's pencil gives finite ``(k, n, n)`` matrices at both ends of
+    ``rng``: a ValueError naming the model, the speed and the bad entries, or a TypeError
+    where evaluating it fails, before any work."""
+    n = len(model.state_names)
+    U = np.array(rng, dtype=float)
+    try:
+        E, A = problem.matrices(U)[:2]
+        E, A = np.asarray(E), np.asarray(A)
+    except (AttributeError, TypeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as e:
+        raise TypeError(
+            f"{name} {model.label!r} ({type(model).__name__}) cannot be evaluated at "
+            f"U = {plain(U)} m/s: its pencil raised {type(e).__name__}: {e}"
+        ) from e
+    for M, what in ((E, "E"), (A, "A")):
+        if M.shape != (2, n, n):
+            raise TypeError(
+                f"{name} {model.label!r}: its pencil gave {what} of shape {M.shape} at "
+                f"U = {plain(U)} m/s, expected (2, {n}, {n}) for its {n} states"
+            )
+        bad = ~np.isfinite(M)
+        if bad.any():
+            k, i, j = (int(v) for v in np.argwhere(bad)[0])
+            raise ValueError(
+                f"{name} {model.label!r}: its matrix {what} at U = {U[k]:g} m/s has "
+                f"{int(bad[k].sum())} entries that are not finite (the first in the row of "
+                f"state {list(model.state_names)[i]!r}); check the model's parameters"
+            )
 
 
 def default_speed_range(model):
@@ -373,7 +474,14 @@ def default_speed_range(model):
     model : Model
         With a ``section`` (``b``, ``omega_alpha``).
     """
-    ref = model.section.b * model.section.omega_alpha
+    try:
+        section = model.section
+    except AttributeError:
+        raise ValueError(
+            f"U_range must be given for {model.label!r} ({type(model).__name__}): the default "
+            "range is made of a section's half chord and pitch frequency, and it has none"
+        ) from None
+    ref = section.b * section.omega_alpha
     return 0.02 * ref, 10.0 * ref
 
 
@@ -446,7 +554,11 @@ def stability_many(
     list of StabilityResult
         In the order of ``models``.
     """
+    if isinstance(models, (str, bytes)) or not isinstance(models, Iterable):
+        raise TypeError(f"models must be a sequence of models, got {plain(models)}")
     models = list(models)
+    for i, model in enumerate(models):
+        check_model(model, "model" if len(models) == 1 else f"models[{i}]")
     grids, ranges = [], []
     # one grid for all (checked before any work), else each model's default range
     shared = None if speeds is None and U_range is None else _speed_grid(U_range, n, speeds)
@@ -458,6 +570,8 @@ def stability_many(
     # the checks of all the models in stacked calls, then their warnings and errors in order
     prefetch_speed_reasons(models, ranges)
     problems = [speed_problem(m) for m in models]
+    for i, (model, rng, problem) in enumerate(zip(models, ranges, problems)):
+        _check_evaluates(model, problem, rng, "model" if len(models) == 1 else f"models[{i}]")
     lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
     for model, rng, low, problem in zip(models, ranges, lowest, problems):
         if isinstance(model, Model):  # say where the theory has no meaning (§5)

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...errors import plain
+
 #: Where the largest ``|λ|`` of ``E⁻¹A`` exceeds this many times the median (``E`` close to
 #: singular, an eigenvalue on its way through infinity) the eigenpairs are taken from the
 #: inverse form ``A⁻¹E`` instead: the small eigenvalues of ``E⁻¹A`` lose digits there like
@@ -56,7 +58,7 @@ def check_xtol_rel(xtol_rel) -> float:
     x = float(xtol_rel)
     if not (math.isfinite(x) and 0.0 < x < 1.0):
         raise ValueError(
-            f"xtol_rel={xtol_rel!r} must be a relative tolerance in (0, 1), e.g. 1e-10"
+            f"xtol_rel={plain(xtol_rel)} must be a relative tolerance in (0, 1), e.g. 1e-10"
         )
     return max(x, 4 * np.finfo(float).eps)
 
@@ -72,7 +74,7 @@ def check_grid_size(n) -> int:
     if isinstance(n, bool) or not isinstance(n, (int, np.integer, float, np.floating)):
         raise TypeError(f"n must be an integer, got {type(n).__name__}")
     if not (math.isfinite(float(n)) and int(n) == n and n >= 3):
-        raise ValueError(f"n={n!r} must be an integer >= 3 (number of grid values)")
+        raise ValueError(f"n={plain(n)} must be an integer >= 3 (number of grid values)")
     return int(n)
 
 
