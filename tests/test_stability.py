@@ -1,6 +1,7 @@
 """Stability sweeps: published flutter speeds, closed-form divergence, the paper's facts."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -269,3 +270,39 @@ def test_branch_name_is_constant_along_the_branch_reference():
         assert r.branch_names[j] == name
     assert r.flutter.mode == r.branch_names[r.flutter.branch]
     assert r.unstable_at_start[0][1] == "flap"  # the 54 Hz flap mode, unstable at 1 m/s
+
+
+# ------------------------------------------------------------------ progress and warnings
+def test_progress_bar_on_request_counts_every_eigenproblem(capsys):
+    res = stability(reference_model("heave"), (1.0, 300.0), 150, progress=True)
+    err = capsys.readouterr().err
+    # the bar's last state: every eigenproblem the continuation solved (its own count)
+    last = err.rstrip("\n").split("\r")[-1]
+    assert last.startswith("stability [") and f" {res.evaluations}/{res.evaluations} " in last
+    stability(reference_model("heave"), (1.0, 300.0), 150, progress=False)
+    stability(reference_model("heave"), (1.0, 300.0), 150)  # not a terminal: quiet
+    assert capsys.readouterr().err == ""
+
+
+def test_progress_must_be_a_bool():
+    with pytest.raises(TypeError, match="progress must be True, False or None, got 'yes'"):
+        stability(reference_model("heave"), (1.0, 300.0), 20, progress="yes")
+
+
+class _Chatty(_Broken):
+    """A model whose every evaluation warns (a user's table extrapolated at each speed)."""
+
+    def descriptor(self, U):
+        for u in np.atleast_1d(U)[:50]:
+            warnings.warn(f"table extrapolated at U = {u:.6g} m/s", UserWarning, stacklevel=2)
+        return super().descriptor(U)
+
+
+def test_repeated_warnings_are_given_once_with_their_count():
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        stability(_Chatty("ok"), (1.0, 10.0), 40)
+    mine = [w for w in rec if "table extrapolated" in str(w.message)]
+    assert len(mine) == 1
+    assert "more warnings like this one in this run" in str(mine[0].message)
+    assert mine[0].filename == __file__  # pointing at the call, not inside the engine

@@ -33,6 +33,9 @@ from __future__ import annotations
 
 import inspect
 import math
+import re
+import time
+import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, fields
 
@@ -485,7 +488,7 @@ def default_speed_range(model):
     return 0.02 * ref, 10.0 * ref
 
 
-def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL):
+def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL, progress=None):
     """Stability of ``model`` over flow speeds: eigenvalues, crossings, stable intervals.
 
     Parameters
@@ -503,6 +506,10 @@ def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_RE
         Explicit increasing starting grid instead of ``U_range``/``n``.
     xtol_rel : float
         Relative tolerance of the crossing speeds, in ``(0, 1)``.
+    progress : bool, optional
+        A progress bar of the eigenproblems solved on stderr: ``None`` (default) draws it
+        on a terminal when the run takes more than :data:`PROGRESS_DELAY` s, ``True``
+        always, ``False`` never.
 
     Returns
     -------
@@ -521,11 +528,20 @@ def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_RE
     >>> round(res.flutter_speed, 3), res.flutter.mode
     (75.281, 'flap')
     """
-    return stability_many([model], U_range, n, speeds=speeds, xtol_rel=xtol_rel, stacklevel=3)[0]
+    return stability_many(
+        [model], U_range, n, speeds=speeds, xtol_rel=xtol_rel, stacklevel=3, progress=progress
+    )[0]
 
 
 def stability_many(
-    models, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL, stacklevel=2
+    models,
+    U_range=None,
+    n=DEFAULT_N,
+    *,
+    speeds=None,
+    xtol_rel=XTOL_REL,
+    stacklevel=2,
+    progress=None,
 ):
     """:func:`stability` of many models at once (a parameter study), in lockstep.
 
@@ -548,6 +564,8 @@ def stability_many(
         Relative tolerance of the crossing speeds, in ``(0, 1)``.
     stacklevel : int
         Of the warnings, as for :func:`warnings.warn` called here (2: the caller).
+    progress : bool, optional
+        As for :func:`stability`.
 
     Returns
     -------
@@ -567,6 +585,18 @@ def stability_many(
         U, rng = shared or _speed_grid(default_speed_range(model), n, None)
         grids.append(U.copy())
         ranges.append(rng)
+    if progress is not None and not isinstance(progress, bool):
+        raise TypeError(f"progress must be True, False or None, got {plain(progress)}")
+    try:  # the warnings of the run, given once it ends (also by an error)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            return _run(models, grids, ranges, xtol_rel, progress)
+    finally:
+        _summarize(caught, stacklevel)
+
+
+def _run(models, grids, ranges, xtol_rel, progress):
+    """The work of :func:`stability_many` on checked arguments (its warnings raised here)."""
     # the checks of all the models in stacked calls, then their warnings and errors in order
     prefetch_speed_reasons(models, ranges)
     problems = [speed_problem(m) for m in models]
@@ -575,15 +605,10 @@ def stability_many(
     lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
     for model, rng, low, problem in zip(models, ranges, lowest, problems):
         if isinstance(model, Model):  # say where the theory has no meaning (§5)
-            warn_degeneracies(model, rng, stacklevel=stacklevel)
+            warn_degeneracies(model, rng, stacklevel=1)
         _check_resolvable(model, rng, low, problem)
-    results = continuation_many(
-        problems,
-        grids,
-        xtol_rel=xtol_rel,
-        ranges=ranges,
-        stacklevel=stacklevel,
-    )
+    with _progress_bar(sum(g.size for g in grids), progress) as bar:
+        results = continuation_many(problems, grids, xtol_rel=xtol_rel, ranges=ranges, progress=bar)
     out = []
     for model, res in zip(models, results):
         div, rev = model.divergence_speed(), model.reversal_speed()
@@ -591,3 +616,66 @@ def stability_many(
         res.rename_branches(_branch_names(model, res))
         out.append(res)
     return out
+
+
+#: A warning given more than this many times in one run (the same words, numbers aside)
+#: is given once, saying how many times it occurred.
+REPEAT_MAX = 3
+
+
+def _summarize(caught, stacklevel):
+    """Give the warnings ``caught`` again, in order, each kind (its category and its words
+    with the numbers left out) at most :data:`REPEAT_MAX` times; a kind given more often
+    is given once, with the count of the others.  ``stacklevel`` as for
+    :func:`stability_many` (called from it)."""
+    kinds = {}
+    for w in caught:
+        key = (w.category, _NUMBER.sub("#", str(w.message)))
+        kinds.setdefault(key, []).append(w)
+    for (category, _), group in kinds.items():
+        if len(group) <= REPEAT_MAX:
+            for w in group:
+                warnings.warn(str(w.message), category, stacklevel=stacklevel + 1)
+        else:
+            warnings.warn(
+                f"{group[0].message} (and {len(group) - 1} more warnings like this one in "
+                "this run, with other numbers)",
+                category,
+                stacklevel=stacklevel + 1,
+            )
+
+
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+#: A stability run shows its progress bar (on a terminal) once it has taken this long [s].
+PROGRESS_DELAY = 2.0
+
+
+def _progress_bar(total, progress):
+    """The sweeps' :class:`~aeroservo.analysis.sweeps.Progress` bar of ``total``
+    eigenproblems, growing with the subdivisions, drawn as :func:`stability` says."""
+    from .sweeps import Progress  # the sweeps use this module: imported when needed
+
+    class _Bar(Progress):
+        def __init__(self):
+            super().__init__(total, "stability", quiet=progress is False)
+            self.enabled = self.enabled or progress is True
+            self.drawn = False
+
+        def update(self, n=1):
+            self.total = max(self.total, self.done + n)
+            super().update(n)
+
+        def _draw(self):
+            late = time.perf_counter() - self.t0 >= PROGRESS_DELAY
+            if self.enabled and (progress is True or late):
+                self.drawn = True
+                super()._draw()
+
+        def __exit__(self, *exc):
+            if self.drawn:
+                self.stream.write("\n")
+                self.stream.flush()
+            return False
+
+    return _Bar()

@@ -31,9 +31,10 @@ from .refine import _refine
 from .results import ContinuationResult, StableInterval
 
 
-def _drive(gens):
+def _drive(gens, progress=None):
     """Run continuations (generators of :class:`EvalRequest`/:class:`CellBatch` requests) in
-    lockstep: every round, the requests of all of them are served together."""
+    lockstep: every round, the requests of all of them are served together (``progress``
+    as for :func:`continuation_many`)."""
     results = [None] * len(gens)
     pending = {}
 
@@ -54,7 +55,7 @@ def _drive(gens):
         ev = [(i, r) for i, r in current if isinstance(r, EvalRequest)]
         ju = [(i, r) for i, r in current if isinstance(r, CellBatch)]
         if ev:
-            for (i, _), res in zip(ev, _evaluate([r for _, r in ev])):
+            for (i, _), res in zip(ev, _evaluate([r for _, r in ev], progress)):
                 advance(i, res)
         if ju:
             for (i, _), res in zip(ju, _judge_all([r for _, r in ju])):
@@ -87,7 +88,9 @@ def continuation(problem, grid, *, xtol_rel=XTOL_REL, range_=None, stacklevel=2)
     )[0]
 
 
-def continuation_many(problems, grids, *, xtol_rel=XTOL_REL, ranges=None, stacklevel=2):
+def continuation_many(
+    problems, grids, *, xtol_rel=XTOL_REL, ranges=None, stacklevel=2, progress=None
+):
     """:func:`continuation` of several problems at once, in lockstep.
 
     The continuations are independent (each gives exactly the result of
@@ -107,6 +110,9 @@ def continuation_many(problems, grids, *, xtol_rel=XTOL_REL, ranges=None, stackl
         :attr:`ContinuationResult.value_range` of each result (default the grids' ends).
     stacklevel : int
         Of the warnings, counted from the caller of this function.
+    progress : object, optional
+        Told of the work done: ``progress.update(k)`` after every ``k`` eigenproblems
+        solved (e.g. a progress bar).
 
     Returns
     -------
@@ -135,7 +141,7 @@ def continuation_many(problems, grids, *, xtol_rel=XTOL_REL, ranges=None, stackl
     gens = [
         _continue(p, g, xtol_rel, r, stacklevel + 3) for p, g, r in zip(problems, checked, ranges)
     ]
-    return _drive(gens)
+    return _drive(gens, progress)
 
 
 class _Scan(NamedTuple):

@@ -56,14 +56,20 @@ class EvalRequest:
 _Eval = EvalRequest
 
 
-def _evaluate(requests):
+#: Matrix entries cubed per batched ``eig`` call: large matrices go a few at a time (the
+#: same eigenpairs, LAPACK solves each alone), so that a progress bar can follow them.
+EIG_WORK = 2e7
+
+
+def _evaluate(requests, progress=None):
     """Serve :class:`EvalRequest` s of one or many problems with shared LAPACK calls.
 
     Each problem forms its own ``M = E⁻¹A`` (its operator, a few µs); the eigenpairs of
     all of them and the slopes ``dλ/dp`` (T.119) are then computed in single batched
     calls (chunks of :data:`CHUNK` matrices).  Returns, per request, ``(lam, V, W,
     labels, dλ or None)`` or the exception to raise in its continuation; the values of a
-    request moved off ``det E = 0`` are changed in place.
+    request moved off ``det E = 0`` are changed in place.  ``progress``: an object whose
+    ``update(k)`` is told of every ``k`` eigenproblems solved, or None.
     """
     out = [None] * len(requests)
     groups = {}
@@ -81,10 +87,13 @@ def _evaluate(requests):
     for (_, kind, d), members in groups.items():
         M = np.concatenate([m for _, m, _ in members]) if len(members) > 1 else members[0][1]
         lam, V, dl = [], [], []
-        for s in range(0, M.shape[0], CHUNK):
-            lc, Vc = np.linalg.eig(M[s : s + CHUNK])
+        step = int(min(CHUNK, max(1, EIG_WORK // M.shape[-1] ** 3)))
+        for s in range(0, M.shape[0], step):
+            lc, Vc = np.linalg.eig(M[s : s + step])
             lam.append(lc)
             V.append(Vc)
+            if progress is not None:
+                progress.update(lc.shape[0])
         lam = lam[0] if len(lam) == 1 else np.concatenate(lam)
         V = V[0] if len(V) == 1 else np.concatenate(V)
         if d:
