@@ -306,3 +306,23 @@ def test_repeated_warnings_are_given_once_with_their_count():
     assert len(mine) == 1
     assert "more warnings like this one in this run" in str(mine[0].message)
     assert mine[0].filename == __file__  # pointing at the call, not inside the engine
+
+
+class _Doubtful(_Broken):
+    """A user's model saying, through the contract, where its theory has no meaning."""
+
+    def speed_warnings(self, U_range):
+        return [f"the table ends at 5 m/s, below U_max = {U_range[1]:g} m/s"]
+
+
+def test_speed_warnings_come_through_the_contract():
+    from aeroservo.errors import DegenerateModelWarning
+    from aeroservo.model.diagnostics import degeneracies
+
+    assert _Broken("ok").speed_warnings((1.0, 10.0)) == []  # the default: nothing
+    with pytest.warns(DegenerateModelWarning, match="broken: the table ends at 5 m/s") as rec:
+        stability(_Doubtful("ok"), (1.0, 10.0), 5)
+    assert len(rec) == 1
+    # the section model's are its degeneracies (the diagnostics module's own list)
+    model = reference_model("rigid")
+    assert model.speed_warnings((1e-3, 300.0)) == degeneracies(model, (1e-3, 300.0))

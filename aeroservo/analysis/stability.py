@@ -13,20 +13,17 @@ refinement with the closed-form ``dλ/dU0``) and classifies every stability chan
 
 Each has a direction (``+1`` loses stability with increasing speed, ``-1`` regains it).
 
-The model interface
--------------------
-:func:`stability` needs of a model (``aeroservo.model.interface.ModelProtocol``):
-
-* ``descriptor(U) -> (E, A, B)`` for an array of speeds, arrays ``(k, n, n)``;
-* ``state_scale(U) -> (k, n)``: weights that make the states comparable;
-* ``state_groups``: the group (heave, pitch, flap, wake, ...) of each state;
-* ``dof_names``: the structural degrees of freedom (their velocities, the first
-  ``len(dof_names)`` states, are left out of the MAC and the labels);
-* ``state_names``, ``label``;
-
-and uses, where the model has them, ``pencil`` (a :class:`LaurentPencil`: fast batched
-evaluation and the closed-form derivative), ``divergence_speed()`` and
-``reversal_speed()`` (closed forms reported with the result).
+The model
+---------
+:func:`stability` takes any model of the contract
+(:class:`aeroservo.model.interface.AeroelasticModel`, docs/contract.md) and calls its members
+directly: ``pencil`` (batched evaluation of ``descriptor``, with the closed-form derivative
+where the model has one), ``state_scale`` (the MAC weights), ``state_groups``,
+``dof_names`` (their velocities, the first ``len(dof_names)`` states, are left out of the
+MAC and the labels), ``state_names``, ``label``, ``speed_warnings(U_range)`` (where the
+theory has no meaning), ``divergence_speed()`` and ``reversal_speed()`` (closed forms
+reported with the result).  An argument that is not such a model is refused before any
+work (:func:`check_model`).
 """
 
 from __future__ import annotations
@@ -44,9 +41,8 @@ import numpy as np
 from .._checks import as_speeds, check_real, check_speed_range
 from .._io import to_jsonable
 from .._linalg import equilibrated_cond
-from ..errors import UnresolvedCrossingWarning, plain
-from ..model.descriptor import Model
-from ..model.diagnostics import prefetch_speed_reasons, warn_degeneracies
+from ..errors import DegenerateModelWarning, UnresolvedCrossingWarning, plain
+from ..model.diagnostics import prefetch_speed_reasons
 from ..model.interface import REQUIRED
 from .continuation import (
     DEFAULT_N,
@@ -60,6 +56,7 @@ from .continuation import (
     continuation_many,
     eigenvalues_with_rounding,
 )
+from .progress import Progress
 
 __all__ = [
     "Crossing",
@@ -410,7 +407,7 @@ def _speed_grid(U_range, n, speeds):
 
 
 #: What :func:`stability` calls of a model: the contract's required members and these.
-NEEDS = REQUIRED + ("pencil", "divergence_speed", "reversal_speed")
+NEEDS = REQUIRED + ("pencil", "divergence_speed", "reversal_speed", "speed_warnings")
 
 
 def check_model(model, name="model"):
@@ -604,8 +601,8 @@ def _run(models, grids, ranges, xtol_rel, progress):
         _check_evaluates(model, problem, rng, "model" if len(models) == 1 else f"models[{i}]")
     lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
     for model, rng, low, problem in zip(models, ranges, lowest, problems):
-        if isinstance(model, Model):  # say where the theory has no meaning (§5)
-            warn_degeneracies(model, rng, stacklevel=1)
+        for reason in model.speed_warnings(rng):  # where the theory has no meaning (§5)
+            warnings.warn(f"{model.label}: {reason}", DegenerateModelWarning, stacklevel=2)
         _check_resolvable(model, rng, low, problem)
     with _progress_bar(sum(g.size for g in grids), progress) as bar:
         results = continuation_many(problems, grids, xtol_rel=xtol_rel, ranges=ranges, progress=bar)
@@ -652,9 +649,8 @@ PROGRESS_DELAY = 2.0
 
 
 def _progress_bar(total, progress):
-    """The sweeps' :class:`~aeroservo.analysis.sweeps.Progress` bar of ``total``
+    """The sweeps' :class:`~aeroservo.analysis.progress.Progress` bar of ``total``
     eigenproblems, growing with the subdivisions, drawn as :func:`stability` says."""
-    from .sweeps import Progress  # the sweeps use this module: imported when needed
 
     class _Bar(Progress):
         def __init__(self):

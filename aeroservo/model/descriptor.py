@@ -27,7 +27,7 @@ import numpy as np
 from .._checks import as_speeds, check_nonnegative, check_scalar, check_speed
 from .._linalg import equilibrated_cond
 from ..errors import SingularLoopError
-from . import signals
+from . import diagnostics, signals
 from .aerodynamics import (
     RISO_B1_18,
     IndicialSet,
@@ -273,6 +273,10 @@ class Model(ModelBase):
         if not self.controllers:
             return "undeflected flap"
         return " + ".join(c.label for c in self.controllers)
+
+    def speed_warnings(self, U_range) -> list:
+        """Where over ``U_range`` the theory has no meaning (:func:`.diagnostics.degeneracies`)."""
+        return diagnostics.degeneracies(self, U_range)
 
     def replace(self, **changes) -> Model:
         """A copy with some fields changed (validated again)."""
@@ -930,3 +934,6 @@ class Model(ModelBase):
     def divergence_speed(self) -> float | None:
         """Static divergence speed of the rigid section [m/s] (docs/theory.md §5)."""
         return self.section.divergence_speed()
+
+
+diagnostics.SECTION_MODELS.append(Model)

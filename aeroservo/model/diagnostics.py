@@ -47,7 +47,16 @@ from .._assign import greedy_assignment
 from .._checks import check_positive, check_scalar, check_speed_range
 from .._linalg import equilibrated_cond
 from ..errors import DegenerateModelWarning
-from .descriptor import Model
+
+#: The section model classes (their speed checks are kept per model, their pencil fitted
+#: with the descriptor in one evaluation); the section ``Model`` adds itself here when its
+#: module is imported (this module is below it and cannot import it).
+SECTION_MODELS = []
+
+
+def _is_section(model) -> bool:
+    return isinstance(model, tuple(SECTION_MODELS))
+
 
 __all__ = [
     "MU_MAX",
@@ -190,7 +199,7 @@ def _pencil_reasons_many(cases):
     for c, (model, U_min, U_max) in enumerate(cases):
         U = np.array(sorted({U_min, U_max}))
         try:
-            if isinstance(model, Model):  # the pencil's fit and the check in one evaluation
+            if _is_section(model):  # the pencil's fit and the check in one evaluation
                 pencil, (Ed, Ad, _) = model.pencil_and_descriptor(U)
             else:
                 pencil, (Ed, Ad, _) = model.pencil, model.descriptor(U)
@@ -287,7 +296,7 @@ def degeneracies(model, U_range=None) -> list:
         One sentence per reason (module notes); empty when none applies.
     """
     # (a Model passes without computing its cached pencil: _pencil_reasons fits it)
-    if not isinstance(model, Model) and not all(
+    if not _is_section(model) and not all(
         hasattr(model, a) for a in ("section", "flap", "pencil", "descriptor")
     ):
         raise TypeError(f"model must be a Model, got {type(model).__name__}")
@@ -314,7 +323,7 @@ def degeneracies(model, U_range=None) -> list:
 def _speed_reasons(model, U_min, U_max):
     """:func:`_k_reasons` and :func:`_pencil_reasons`; once per range for a Model (it is
     immutable, like its cached pencil, and every sweep of it checks them again)."""
-    if not isinstance(model, Model):
+    if not _is_section(model):
         return _k_reasons(model, U_min, U_max) + _pencil_reasons(model, U_min, U_max)
     prefetch_speed_reasons([model], [(U_min, U_max)])
     return list(_cache_of(model)[(float(U_min), float(U_max))])
@@ -348,7 +357,7 @@ def prefetch_speed_reasons(models, ranges):
     """
     todo, seen = [], set()
     for model, (U_min, U_max) in zip(models, ranges):
-        if not isinstance(model, Model):
+        if not _is_section(model):
             continue
         cache = _cache_of(model)
         key = (float(U_min), float(U_max))

@@ -56,6 +56,7 @@ OPTIONAL = (
     "open_loop",
     "divergence_speed",
     "reversal_speed",
+    "speed_warnings",
     "frequency_matrix",
 )
 
@@ -135,7 +136,8 @@ class AeroelasticModel(Protocol):
     ``state_scale(U)``, ``replace(**changes)``.  Optional members with :class:`ModelBase`
     defaults (:data:`OPTIONAL`): ``pencil``, ``output_names``, ``output_matrices(U)``,
     ``system(U)``, ``closed_loop(U)``, ``loops``, ``open_loop(U, loop, close_others)``,
-    ``divergence_speed()``, ``reversal_speed()``, ``frequency_matrix(U, s)``.
+    ``divergence_speed()``, ``reversal_speed()``, ``speed_warnings(U_range)``,
+    ``frequency_matrix(U, s)``.
     """
 
     label: str
@@ -237,6 +239,15 @@ class AeroelasticModel(Protocol):
 
     def reversal_speed(self):
         """The closed-form control reversal speed or None."""
+
+    def speed_warnings(self, U_range) -> list:
+        """Sentences saying where over ``U_range`` the model's theory has no meaning.
+
+        Parameters
+        ----------
+        U_range : (float, float)
+            Lowest and highest value of :attr:`parameter` of the analysis.
+        """
 
     def frequency_matrix(self, U, s):
         """The exact frequency-domain dynamic matrix ``D(s; U)``, shape ``(nq, nq)``.
@@ -402,6 +413,21 @@ class ModelBase:
     def reversal_speed(self):
         """The closed-form control-reversal speed, or None (default: none known)."""
         return None
+
+    def speed_warnings(self, U_range) -> list:
+        """Sentences saying where over ``U_range`` the model's theory has no meaning (the
+        stability analysis warns with each); default none.
+
+        Parameters
+        ----------
+        U_range : (float, float)
+            Lowest and highest value of :attr:`parameter` of the analysis (checked).
+
+        Returns
+        -------
+        list of str
+        """
+        return []
 
     def frequency_matrix(self, U, s):
         """The exact frequency-domain dynamic matrix (default: not available).
