@@ -1,0 +1,104 @@
+"""A user's first day: every mode that changes stability is named for what it is, the same
+name everywhere, and docs/modes.md lists them for the shipped cases.
+
+Independent source of the names: the uncoupled frequency ``sqrt(K_ii/M_ii)`` of each
+structural coordinate, computed here from the model's structural matrices alone
+(``model.structure``, no aerodynamics), against the branch's ``|λ|`` at the lowest speed
+(docs/theory.md §5.4).  A branch continues the coordinate nearest to it in frequency
+(within a factor 2) when it is also the branch nearest to that coordinate; any other
+branch (a wake or actuator state, a real eigenvalue) is named by its dominant group there.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def gen():
+    spec = importlib.util.spec_from_file_location("gen_modes", ROOT / "docs" / "gen_modes.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="module")
+def runs(gen):
+    from aeroservo.analysis.stability import stability
+
+    return [(name, m, stability(m, U, n, progress=False)) for name, m, U, n in gen.cases()]
+
+
+def test_modes_table_is_current(gen):
+    # regenerate with `python docs/gen_modes.py` when the names or the cases change
+    assert (ROOT / "docs" / "modes.md").read_text(encoding="utf-8") == gen.text()
+
+
+def test_the_table_covers_ten_cases_and_their_crossings(gen, runs):
+    text = (ROOT / "docs" / "modes.md").read_text(encoding="utf-8")
+    assert len(runs) == 10
+    for name, _, res in runs:
+        assert res.crossings, name
+        for c in res.crossings:
+            assert f"| {name} | {c.kind} " in text and f"| {c.value:.4f} |" in text
+
+
+def test_same_name_in_json_and_summary(runs):
+    for name, _, res in runs:
+        d = json.loads(json.dumps(res.to_dict()))
+        summary = res.summary().splitlines()
+        for c, cj in zip(res.crossings, d["crossings"], strict=True):
+            assert cj["mode"] == c.mode, name
+            assert cj["participation"] == pytest.approx(c.participation)
+            line = [
+                s
+                for s in summary
+                if f"at {c.value:.4f} m/s" in s
+                and "onset" in s
+                or f"at {c.value:.4f} m/s" in s
+                and " end " in s
+            ]
+            assert len(line) == 1 and f"({c.mode} mode" in line[0], (name, line)
+            if c.dominant != c.mode:  # the share of what dominates at the crossing
+                share = f"{100 * c.participation[c.dominant]:.0f}% {c.dominant}"
+                assert share in line[0]
+
+
+def _structural_frequencies(model):
+    M, _, K, _ = model.structure
+    return np.sqrt(np.diag(K) / np.diag(M))
+
+
+def test_identity_is_the_uncoupled_mode_nearest_in_frequency(runs):
+    checked = 0
+    for name, model, res in runs:
+        nq = len(model.dof_names)
+        groups = list(model.state_groups)[nq : 2 * nq]
+        w = _structural_frequencies(model)
+        lam0 = res.eigenvalues[0]
+        upper = np.nonzero(lam0.imag > 1e-9 * np.abs(lam0))[0]
+        dist = np.abs(np.log(np.abs(lam0[upper])[None, :] / w[:, None]))  # (coordinate, branch)
+        for c in res.crossings:
+            b = c.branch
+            if lam0[b].imag < 0:  # the lower conjugate: its partner's name
+                b = int(np.argmin(np.abs(lam0 - lam0[b].conjugate())))
+            if b not in upper:  # a real eigenvalue: no oscillating coordinate
+                assert c.mode not in groups or c.mode == res.modes[0][b], (name, c)
+                continue
+            j = int(np.nonzero(upper == b)[0][0])
+            i = int(np.argmin(dist[:, j]))  # the coordinate nearest in frequency
+            mutual = int(np.argmin(dist[i])) == j
+            if mutual and dist[i, j] <= math.log(2.0):
+                assert c.mode == groups[i], (name, c.value, c.mode, groups[i])
+                checked += 1
+            else:  # continues none: its dominant group at the start
+                assert c.mode == res.modes[0][b], (name, c.value)
+    assert checked >= 14  # 14 of the 18 flutter crossings continue an uncoupled mode
