@@ -16,9 +16,16 @@
     call, with nothing else (no matching, tests, subdivision, refinement or result), as a
     multiple of the floor, and what a 1.3× aim leaves for everything else, in µs.
 
+(e) ``modes``: one sweep of the reference section with 100 polynomial flap modes (207
+    states, 100 speeds over 1-300 m/s): wall and CPU time, and the shares of the batched
+    eigenpairs, the slopes' inverse, the MAC matching and the rest (cProfile).  Compare
+    ``OMP_NUM_THREADS=1`` with the default: on a machine whose cores are busy, OpenBLAS
+    threads spinning for each 207 x 207 ``eig`` multiply the CPU time.
+
 Best of 5 runs each, in this process; the ratios are what to quote.
 
-Run: ``python benchmarks/bench_stability.py [n_speeds]``
+Run: ``python benchmarks/bench_stability.py [n_speeds]`` or
+``python benchmarks/bench_stability.py modes``
 """
 
 import sys
@@ -130,7 +137,39 @@ def bound(n):
         print(f"{name:<10} {t / f:11.2f} {(1.3 * f - t) * 1e6:18.0f}")
 
 
+def many_modes(n_modes=100, n=100):
+    """(e): the time of one sweep of ``n_modes`` flap modes and where it goes."""
+    import cProfile
+    import pathlib
+    import pstats
+
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+    from test_many_modes import _model
+
+    model = _model(n_modes)
+    model.descriptor([50.0])  # the mode-shape integrals, outside the sweep
+    prof = cProfile.Profile()
+    t, c = time.perf_counter(), time.process_time()
+    prof.enable()
+    res = stability(model, U_RANGE, n, progress=False)
+    prof.disable()
+    wall, cpu = time.perf_counter() - t, time.process_time() - c
+    st = pstats.Stats(prof)
+    own = {}
+    for (_, _, func), (_, _, tt, _, _) in st.stats.items():
+        own[func] = own.get(func, 0.0) + tt
+    total = sum(own.values())
+    print()
+    print(f"(e) {n_modes} flap modes, {len(model.state_names)} states, {n} speeds in {U_RANGE}")
+    print(f"wall {wall:.1f} s, CPU {cpu:.1f} s, {res.evaluations} eigenproblems")
+    for name in ("eig", "inv", "_match", "_dlam_grid", "eigvals"):
+        print(f"  {name:<10} {100 * own.get(name, 0.0) / total:5.1f} % (own time)")
+
+
 if __name__ == "__main__":
+    if sys.argv[1:] == ["modes"]:
+        many_modes()
+        sys.exit()
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
     breakdown(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
     bound(int(sys.argv[1]) if len(sys.argv) > 1 else 200)
