@@ -145,7 +145,7 @@ def test_summary_and_plot(reference_results):
         (dict(speeds=[1, float("nan"), 200]), r"speeds must be finite: speeds\[1\] = nan"),
         (dict(speeds=[0.0, 1.0, 2.0]), r"speeds must be > 0 m/s: speeds\[0\] = 0.0"),
         (dict(speeds=[[1.0, 2.0], [3.0, 4.0]]), "speeds must be a 1-D array"),
-        (dict(U_range=(np.float64(0.3), np.float64("nan"))), r"got \(0.3, nan\) m/s"),
+        (dict(U_range=(np.float64(0.3), np.float64("nan"))), r"U_max = nan in \(0.3, nan\) m/s"),
         (dict(U_range=(1.0, 300.0), n=np.float64(2.5)), "n=2.5 must"),
         (dict(xtol_rel=np.float64(3.0)), "xtol_rel=3.0 must"),
     ],

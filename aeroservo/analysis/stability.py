@@ -367,8 +367,9 @@ def _check_range(U_range):
         raise TypeError(
             f"U_range must be two real numbers (U_min, U_max) in m/s, got {plain(U_range)}"
         ) from None
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"U_range must be finite, got {plain(U_range)} m/s")
+    for end, v in (("U_min", lo), ("U_max", hi)):
+        if not math.isfinite(v):
+            raise ValueError(f"U_range must be finite: {end} = {plain(v)} in {plain(U_range)} m/s")
     if not (0 < lo < hi):
         raise ValueError(
             f"U_range={plain(U_range)} m/s is empty or invalid: need 0 < U_min < U_max"

@@ -275,7 +275,13 @@ class Model(ModelBase):
         return " + ".join(c.label for c in self.controllers)
 
     def speed_warnings(self, U_range) -> list:
-        """Where over ``U_range`` the theory has no meaning (:func:`.diagnostics.degeneracies`)."""
+        """Where over ``U_range`` the theory has no meaning (:func:`.diagnostics.degeneracies`).
+
+        Parameters
+        ----------
+        U_range : (float, float)
+            Lowest and highest flow speed of the analysis [m/s].
+        """
         return diagnostics.degeneracies(self, U_range)
 
     def replace(self, **changes) -> Model:
