@@ -13,35 +13,37 @@ refinement with the closed-form ``dλ/dU0``) and classifies every stability chan
 
 Each has a direction (``+1`` loses stability with increasing speed, ``-1`` regains it).
 
-The model interface
--------------------
-:func:`stability` needs of a model (``aeroservo.model.interface.ModelProtocol``):
-
-* ``descriptor(U) -> (E, A, B)`` for an array of speeds, arrays ``(k, n, n)``;
-* ``state_scale(U) -> (k, n)``: weights that make the states comparable;
-* ``state_groups``: the group (heave, pitch, flap, wake, ...) of each state;
-* ``dof_names``: the structural degrees of freedom (their velocities, the first
-  ``len(dof_names)`` states, are left out of the MAC and the labels);
-* ``state_names``, ``label``;
-
-and uses, where the model has them, ``pencil`` (a :class:`LaurentPencil`: fast batched
-evaluation and the closed-form derivative), ``divergence_speed()`` and
-``reversal_speed()`` (closed forms reported with the result).
+The model
+---------
+:func:`stability` takes any model of the contract
+(:class:`aeroservo.model.interface.AeroelasticModel`, docs/contract.md) and calls its members
+directly: ``pencil`` (batched evaluation of ``descriptor``, with the closed-form derivative
+where the model has one), ``state_scale`` (the MAC weights), ``state_groups``,
+``dof_names`` (their velocities, the first ``len(dof_names)`` states, are left out of the
+MAC and the labels), ``state_names``, ``label``, ``speed_warnings(U_range)`` (where the
+theory has no meaning), ``divergence_speed()`` and ``reversal_speed()`` (closed forms
+reported with the result).  An argument that is not such a model is refused before any
+work (:func:`check_model`).
 """
 
 from __future__ import annotations
 
+import inspect
 import math
+import re
+import time
+import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .._checks import as_speeds, check_speed_range
+from .._checks import as_speeds, check_real, check_speed_range
 from .._io import to_jsonable
 from .._linalg import equilibrated_cond
-from ..errors import UnresolvedCrossingWarning
-from ..model.descriptor import Model
-from ..model.diagnostics import prefetch_speed_reasons, warn_degeneracies
+from ..errors import DegenerateModelWarning, UnresolvedCrossingWarning, plain
+from ..model.diagnostics import prefetch_speed_reasons
+from ..model.interface import REQUIRED
 from .continuation import (
     DEFAULT_N,
     NEUTRAL_TOL,
@@ -54,6 +56,7 @@ from .continuation import (
     continuation_many,
     eigenvalues_with_rounding,
 )
+from .progress import Progress
 
 __all__ = [
     "Crossing",
@@ -231,7 +234,7 @@ def eigenvalues(model, U):
     U : array_like
         Flow speeds [m/s].
     """
-    E, A = _pencil(model)(as_speeds(U))[:2]
+    E, A = _pencil(check_model(model))(as_speeds(U))[:2]
     return np.linalg.eigvals(np.linalg.solve(E, A))
 
 
@@ -243,7 +246,7 @@ def speed_problem(model) -> Problem:
     model : Model
         Any object with the interface of the module notes.
     """
-    pencil = _pencil(model)
+    pencil = _pencil(check_model(model))
     nq = len(model.dof_names)
     groups = tuple(model.state_groups)
     n = len(groups)
@@ -352,16 +355,115 @@ def _extreme_entry(model, U):
     )
 
 
+def _check_range(U_range):
+    """``U_range`` as ``(U_min, U_max)`` floats: TypeError unless two real numbers,
+    ValueError unless ``0 < U_min < U_max``, both finite (the message names ``U_range``)."""
+    try:
+        pair = tuple(U_range)
+        if len(pair) != 2:
+            raise ValueError
+        lo, hi = (float(check_real("U_range", v)) for v in pair)
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"U_range must be two real numbers (U_min, U_max) in m/s, got {plain(U_range)}"
+        ) from None
+    for end, v in (("U_min", lo), ("U_max", hi)):
+        if not math.isfinite(v):
+            raise ValueError(f"U_range must be finite: {end} = {plain(v)} in {plain(U_range)} m/s")
+    if not (0 < lo < hi):
+        raise ValueError(
+            f"U_range={plain(U_range)} m/s is empty or invalid: need 0 < U_min < U_max"
+        )
+    return check_speed_range(lo, hi)
+
+
+def _check_speeds(speeds):
+    """``speeds`` as a 1-D float array, checked (module notes of :func:`stability`)."""
+    U = check_real("speeds", speeds)
+    if U.ndim != 1 or U.size < 3:
+        raise ValueError(
+            f"speeds must be a 1-D array of at least 3 speeds [m/s], got shape {U.shape}"
+        )
+    for what, bad in (("finite", ~np.isfinite(U)), ("> 0 m/s", ~(U > 0))):
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ValueError(f"speeds must be {what}: speeds[{i}] = {plain(U[i])} in {plain(U)}")
+    if np.any(np.diff(U) <= 0):
+        i = int(np.argmax(np.diff(U) <= 0))
+        raise ValueError(
+            f"speeds must increase: speeds[{i}] = {plain(U[i])} >= "
+            f"speeds[{i + 1}] = {plain(U[i + 1])}"
+        )
+    return U
+
+
 def _speed_grid(U_range, n, speeds):
     """The starting speeds and their checked range ``(U_min, U_max)``: ``speeds`` itself,
     or ``n`` speeds evenly over ``U_range``."""
     if speeds is None:
-        rng = check_speed_range(*U_range)
+        rng = _check_range(U_range)
         return np.linspace(*rng, check_grid_size(n)), rng
-    U = np.asarray(speeds, dtype=float)
-    if U.ndim != 1 or U.size < 3 or np.any(np.diff(U) <= 0):
-        raise ValueError("speeds must be a 1-D increasing array of at least 3 speeds")
-    return U, check_speed_range(U[0], U[-1])
+    U = _check_speeds(speeds)
+    return U, check_speed_range(float(U[0]), float(U[-1]))
+
+
+#: What :func:`stability` calls of a model: the contract's required members and these.
+NEEDS = REQUIRED + ("pencil", "divergence_speed", "reversal_speed", "speed_warnings")
+
+
+def check_model(model, name="model"):
+    """Raise a TypeError unless ``model`` has every member :func:`stability` calls
+    (:data:`NEEDS`), naming ``name``, what is missing and what is allowed.
+
+    Parameters
+    ----------
+    model : object
+        The argument to check.
+    name : str
+        The parameter's name in the message.
+    """
+    missing = [a for a in NEEDS if inspect.getattr_static(model, a, _MISSING) is _MISSING]
+    if missing:
+        raise TypeError(
+            f"{name} must be an object implementing "
+            "aeroservo.model.interface.AeroelasticModel (e.g. asv.reference_model('heave'), "
+            f"a section file's model, or a class inheriting ModelBase), got {plain(model)} "
+            f"({type(model).__name__}), which lacks {', '.join(missing)}"
+        )
+    return model
+
+
+_MISSING = object()
+
+
+def _check_evaluates(model, problem, rng, name="model"):
+    """Raise unless the model's pencil gives finite ``(k, n, n)`` matrices at both ends of
+    ``rng``: a ValueError naming the model, the speed and the bad entries, or a TypeError
+    where evaluating it fails, before any work."""
+    n = len(model.state_names)
+    U = np.array(rng, dtype=float)
+    try:
+        E, A = problem.matrices(U)[:2]
+        E, A = np.asarray(E), np.asarray(A)
+    except (AttributeError, TypeError, ValueError, ArithmeticError, np.linalg.LinAlgError) as e:
+        raise TypeError(
+            f"{name} {model.label!r} ({type(model).__name__}) cannot be evaluated at "
+            f"U = {plain(U)} m/s: its pencil raised {type(e).__name__}: {e}"
+        ) from e
+    for M, what in ((E, "E"), (A, "A")):
+        if M.shape != (2, n, n):
+            raise TypeError(
+                f"{name} {model.label!r}: its pencil gave {what} of shape {M.shape} at "
+                f"U = {plain(U)} m/s, expected (2, {n}, {n}) for its {n} states"
+            )
+        bad = ~np.isfinite(M)
+        if bad.any():
+            k, i, j = (int(v) for v in np.argwhere(bad)[0])
+            raise ValueError(
+                f"{name} {model.label!r}: its matrix {what} at U = {U[k]:g} m/s has "
+                f"{int(bad[k].sum())} entries that are not finite (the first in the row of "
+                f"state {list(model.state_names)[i]!r}); check the model's parameters"
+            )
 
 
 def default_speed_range(model):
@@ -373,11 +475,18 @@ def default_speed_range(model):
     model : Model
         With a ``section`` (``b``, ``omega_alpha``).
     """
-    ref = model.section.b * model.section.omega_alpha
+    try:
+        section = model.section
+    except AttributeError:
+        raise ValueError(
+            f"U_range must be given for {model.label!r} ({type(model).__name__}): the default "
+            "range is made of a section's half chord and pitch frequency, and it has none"
+        ) from None
+    ref = section.b * section.omega_alpha
     return 0.02 * ref, 10.0 * ref
 
 
-def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL):
+def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL, progress=None):
     """Stability of ``model`` over flow speeds: eigenvalues, crossings, stable intervals.
 
     Parameters
@@ -395,6 +504,10 @@ def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_RE
         Explicit increasing starting grid instead of ``U_range``/``n``.
     xtol_rel : float
         Relative tolerance of the crossing speeds, in ``(0, 1)``.
+    progress : bool, optional
+        A progress bar of the eigenproblems solved on stderr: ``None`` (default) draws it
+        on a terminal when the run takes more than :data:`PROGRESS_DELAY` s, ``True``
+        always, ``False`` never.
 
     Returns
     -------
@@ -413,11 +526,20 @@ def stability(model, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_RE
     >>> round(res.flutter_speed, 3), res.flutter.mode
     (75.281, 'flap')
     """
-    return stability_many([model], U_range, n, speeds=speeds, xtol_rel=xtol_rel, stacklevel=3)[0]
+    return stability_many(
+        [model], U_range, n, speeds=speeds, xtol_rel=xtol_rel, stacklevel=3, progress=progress
+    )[0]
 
 
 def stability_many(
-    models, U_range=None, n=DEFAULT_N, *, speeds=None, xtol_rel=XTOL_REL, stacklevel=2
+    models,
+    U_range=None,
+    n=DEFAULT_N,
+    *,
+    speeds=None,
+    xtol_rel=XTOL_REL,
+    stacklevel=2,
+    progress=None,
 ):
     """:func:`stability` of many models at once (a parameter study), in lockstep.
 
@@ -440,13 +562,19 @@ def stability_many(
         Relative tolerance of the crossing speeds, in ``(0, 1)``.
     stacklevel : int
         Of the warnings, as for :func:`warnings.warn` called here (2: the caller).
+    progress : bool, optional
+        As for :func:`stability`.
 
     Returns
     -------
     list of StabilityResult
         In the order of ``models``.
     """
+    if isinstance(models, (str, bytes)) or not isinstance(models, Iterable):
+        raise TypeError(f"models must be a sequence of models, got {plain(models)}")
     models = list(models)
+    for i, model in enumerate(models):
+        check_model(model, "model" if len(models) == 1 else f"models[{i}]")
     grids, ranges = [], []
     # one grid for all (checked before any work), else each model's default range
     shared = None if speeds is None and U_range is None else _speed_grid(U_range, n, speeds)
@@ -455,21 +583,30 @@ def stability_many(
         U, rng = shared or _speed_grid(default_speed_range(model), n, None)
         grids.append(U.copy())
         ranges.append(rng)
+    if progress is not None and not isinstance(progress, bool):
+        raise TypeError(f"progress must be True, False or None, got {plain(progress)}")
+    try:  # the warnings of the run, given once it ends (also by an error)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            return _run(models, grids, ranges, xtol_rel, progress)
+    finally:
+        _summarize(caught, stacklevel)
+
+
+def _run(models, grids, ranges, xtol_rel, progress):
+    """The work of :func:`stability_many` on checked arguments (its warnings raised here)."""
     # the checks of all the models in stacked calls, then their warnings and errors in order
     prefetch_speed_reasons(models, ranges)
     problems = [speed_problem(m) for m in models]
+    for i, (model, rng, problem) in enumerate(zip(models, ranges, problems)):
+        _check_evaluates(model, problem, rng, "model" if len(models) == 1 else f"models[{i}]")
     lowest = eigenvalues_with_rounding(problems, [r[0] for r in ranges])
     for model, rng, low, problem in zip(models, ranges, lowest, problems):
-        if isinstance(model, Model):  # say where the theory has no meaning (§5)
-            warn_degeneracies(model, rng, stacklevel=stacklevel)
+        for reason in model.speed_warnings(rng):  # where the theory has no meaning (§5)
+            warnings.warn(f"{model.label}: {reason}", DegenerateModelWarning, stacklevel=2)
         _check_resolvable(model, rng, low, problem)
-    results = continuation_many(
-        problems,
-        grids,
-        xtol_rel=xtol_rel,
-        ranges=ranges,
-        stacklevel=stacklevel,
-    )
+    with _progress_bar(sum(g.size for g in grids), progress) as bar:
+        results = continuation_many(problems, grids, xtol_rel=xtol_rel, ranges=ranges, progress=bar)
     out = []
     for model, res in zip(models, results):
         div, rev = model.divergence_speed(), model.reversal_speed()
@@ -477,3 +614,65 @@ def stability_many(
         res.rename_branches(_branch_names(model, res))
         out.append(res)
     return out
+
+
+#: A warning given more than this many times in one run (the same words, numbers aside)
+#: is given once, saying how many times it occurred.
+REPEAT_MAX = 3
+
+
+def _summarize(caught, stacklevel):
+    """Give the warnings ``caught`` again, in order, each kind (its category and its words
+    with the numbers left out) at most :data:`REPEAT_MAX` times; a kind given more often
+    is given once, with the count of the others.  ``stacklevel`` as for
+    :func:`stability_many` (called from it)."""
+    kinds = {}
+    for w in caught:
+        key = (w.category, _NUMBER.sub("#", str(w.message)))
+        kinds.setdefault(key, []).append(w)
+    for (category, _), group in kinds.items():
+        if len(group) <= REPEAT_MAX:
+            for w in group:
+                warnings.warn(str(w.message), category, stacklevel=stacklevel + 1)
+        else:
+            warnings.warn(
+                f"{group[0].message} (and {len(group) - 1} more warnings like this one in "
+                "this run, with other numbers)",
+                category,
+                stacklevel=stacklevel + 1,
+            )
+
+
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+#: A stability run shows its progress bar (on a terminal) once it has taken this long [s].
+PROGRESS_DELAY = 2.0
+
+
+def _progress_bar(total, progress):
+    """The sweeps' :class:`~aeroservo.analysis.progress.Progress` bar of ``total``
+    eigenproblems, growing with the subdivisions, drawn as :func:`stability` says."""
+
+    class _Bar(Progress):
+        def __init__(self):
+            super().__init__(total, "stability", quiet=progress is False)
+            self.enabled = self.enabled or progress is True
+            self.drawn = False
+
+        def update(self, n=1):
+            self.total = max(self.total, self.done + n)
+            super().update(n)
+
+        def _draw(self):
+            late = time.perf_counter() - self.t0 >= PROGRESS_DELAY
+            if self.enabled and (progress is True or late):
+                self.drawn = True
+                super()._draw()
+
+        def __exit__(self, *exc):
+            if self.drawn:
+                self.stream.write("\n")
+                self.stream.flush()
+            return False
+
+    return _Bar()

@@ -25,6 +25,7 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import as_speeds, check_nonnegative, check_scalar
+from . import diagnostics
 from .aerodynamics import (
     RISO_B1_18,
     IndicialSet,
@@ -271,6 +272,16 @@ class Model(SectionOutputs, ModelBase):
         if not self.controllers:
             return "undeflected flap"
         return " + ".join(c.label for c in self.controllers)
+
+    def speed_warnings(self, U_range) -> list:
+        """Where over ``U_range`` the theory has no meaning (:func:`.diagnostics.degeneracies`).
+
+        Parameters
+        ----------
+        U_range : (float, float)
+            Lowest and highest flow speed of the analysis [m/s].
+        """
+        return diagnostics.degeneracies(self, U_range)
 
     def replace(self, **changes) -> Model:
         """A copy with some fields changed (validated again)."""
@@ -719,3 +730,6 @@ class Model(SectionOutputs, ModelBase):
     def divergence_speed(self) -> float | None:
         """Static divergence speed of the rigid section [m/s] (docs/theory.md §5)."""
         return self.section.divergence_speed()
+
+
+diagnostics.SECTION_MODELS.append(Model)
