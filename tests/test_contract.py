@@ -240,10 +240,6 @@ def test_root_locus_and_ultimate_gain_on_its_loop():
     assert stability.eigenvalues(ext.replace(g_d=20.0 * kp), U)[0].real.max() < 0
 
 
-@pytest.mark.skipif(
-    "loop" not in inspect.signature(loci.root_locus).parameters,
-    reason="loci.root_locus and tuning.ultimate_gain do not take a loop of a contract model yet",
-)
 def test_root_locus_and_tuning_functions_take_the_loop():
     ext, _ = reference_pair(g_d=20.0)
     U = 40.0
@@ -254,7 +250,7 @@ def test_root_locus_and_tuning_functions_take_the_loop():
         < 1e-9
     )
     ug = tuning.ultimate_gain(ext, U, loop="pitch rate")
-    assert abs(ug.K_u / K_u - 1) < 1e-9
+    assert abs(ug.k_u / K_u - 1) < 1e-9
 
 
 def test_gust_and_marching():

@@ -50,7 +50,7 @@ import scipy.linalg as sla
 
 from .._checks import check_positive, check_scalar, check_speed
 from .._io import ResultMixin
-from ..errors import SingularLoopError
+from ..model.interface import Loop
 from .continuation import (
     DEFAULT_N,
     XTOL_REL,
@@ -78,43 +78,9 @@ __all__ = [
 ]
 
 
-def _sysname(text) -> str:
-    """A python-control system name (no ``'.'``)."""
-    return str(text).replace(".", "_")
-
-
 def _loops(model) -> tuple:
-    """``Loop(name, sensor, flaps)`` of each built-in feedback loop, in order: ``model.loops``.
-
-    Until the contract lands (``loops``, CONTRACT.md) a model without that member gets
-    the same from the public ``Model.controllers`` and ``Controller.weights``: a name is
-    the controller's label (``'dp'``, ``'aoa'``, ``'heave'``), numbered (``'dp2'``) where
-    labels repeat.
-    """
-    try:
-        return tuple(model.loops)
-    except AttributeError:  # until the contract lands
-        pass
-    ctrls = model.controllers
-    labels = [c.label for c in ctrls]
-    out = []
-    for i, c in enumerate(ctrls):
-        name = c.label if labels.count(c.label) == 1 else f"{c.label}{i + 1}"
-        sensor = c.signals[0] if len(c.signals) == 1 else tuple(c.signals)
-        flaps = tuple(int(j) for j in np.flatnonzero(c.weights(model.nf)))
-        out.append(Loop(name, sensor, flaps))
-    return tuple(out)
-
-
-@dataclass(frozen=True)
-class Loop:
-    """One built-in controller's loop: its ``name``, the ``sensor`` signal(s) it reads and
-    the flap modes it drives (until the contract's ``Loop`` lands, CONTRACT.md; then this
-    is that record)."""
-
-    name: str
-    sensor: tuple
-    flaps: tuple
+    """``Loop(name, sensor, flaps)`` of each built-in feedback loop, in order: ``model.loops``."""
+    return tuple(model.loops)
 
 
 def loop_index(model, loop) -> int:
@@ -132,7 +98,7 @@ def loop_index(model, loop) -> int:
     int
     """
     loops = _loops(model)
-    label = getattr(model, "label", model)
+    label = model.label
     if not loops:
         raise ValueError(
             f"{label!r} has no controller: a root locus over a controller gain needs one "
@@ -158,62 +124,10 @@ def loop_index(model, loop) -> int:
     )
 
 
-def _state_columns(model) -> list:
-    """Basis columns of the states ``[q̇, q, z, β_ctrl (lag modes)]`` (public ``basis``)."""
-    Bs = model.basis
-    cols = list(range(Bs.qd.start, Bs.qd.stop)) + list(range(Bs.q.start, Bs.q.stop))
-    cols += list(range(Bs.z.start, Bs.z.stop))
-    return cols + [Bs.bc + j for j in model.lag_flaps]
-
-
 def _open_loop(model, U, index, close_others=True) -> ct.StateSpace:
-    """The loop transfer ``G = -K_i P_i`` of loop ``index`` at ``U``: ``model.open_loop``.
-
-    Until the contract lands (``open_loop``, CONTRACT.md) a model without that member
-    gets it computed here (module notes) from the public ``descriptor`` and ``rows``.  ``P_i`` runs from the controller's command
-    ``β_set`` (entering mode ``j`` with its weight ``w_j``, as ``β_off,j`` does) to its
-    sensor signals, with the other controllers closed (``close_others``) or removed;
-    ``K_i`` is its gain row.
-    """
-    try:
-        return model.open_loop(U, index, close_others)
-    except AttributeError:  # until the contract lands
-        pass
-    ctrls = model.controllers
-    ci = ctrls[index]
-    others = tuple(c for i, c in enumerate(ctrls) if i != index) if close_others else ()
-    mo = model.replace(controller=others or None)
-    E, A, B = (M[0] for M in mo.descriptor([U]))
-    if np.linalg.svd(E, compute_uv=False).min() <= 1e-13 * np.abs(E).max():
-        raise SingularLoopError(
-            f"{model.label} at U0={U} m/s: the loops other than {index} are singular here "
-            "(one eigenvalue at infinity); no loop transfer"
-        )
-    nf, nq, Bs = model.nf, model.nq, model.basis
-    w = ci.weights(nf)
-    Ax = np.linalg.solve(E, A)
-    Bu = np.linalg.solve(E, B[:, :nf] @ w)[:, None]
-    # K_i times the sensor signals: controller i's β_set (before its flap weights).
-    m0 = int(np.argmax(np.abs(w)))
-    r = model.replace(controller=ci).rows([U])["beta_set"][0, m0] / w[m0]
-    d = float(r[Bs.boffs][:nf] @ w)
-    if any(r[Bs.bc + j] for j in range(nf) if j not in model.lag_flaps):
-        # a sensor reading β_ctrl,j = β_cmd,j of a zero-lag mode (others' β_set + w_j β_set,i)
-        cmd = mo.rows([U])["beta_cmd"][0]
-        for j in (j for j in range(nf) if j not in model.lag_flaps):
-            r, d = r + r[Bs.bc + j] * cmd[j], d + r[Bs.bc + j] * w[j]
-    c = r[_state_columns(model)] + r[Bs.qdd] @ Ax[:nq]
-    d += float(r[Bs.qdd] @ Bu[:nq, 0])
-    return ct.ss(
-        Ax,
-        Bu,
-        -c[None, :],
-        [[-d]],
-        inputs=["beta_set"],
-        outputs=["loop"],
-        states=list(mo.state_names),
-        name=_sysname(f"G {model.label} {_loops(model)[index].name} U={U:g}"),
-    )
+    """The loop transfer ``G = -K_i P_i`` of loop ``index`` at ``U``: ``model.open_loop``
+    (docs/theory.md (T.125))."""
+    return model.open_loop(U, index, close_others)
 
 
 def loop_transfer(model, U, loop=None, close_others=True) -> ct.StateSpace:

@@ -44,6 +44,7 @@ import numpy as np
 from ..errors import SingularLoopError
 from .controllers import lag_rate
 from .descriptor import Model
+from .interface import sysname
 from .signals import point_name, sensor_points, vector_names
 
 __all__ = ["blocks", "closed_loop", "interconnect_plant", "plant", "sysname", "SingularLoopError"]
@@ -325,22 +326,6 @@ def _sensor_blocks(model, U, plan, sensors):
     return out
 
 
-def _sensor_columns(model) -> dict:
-    """Basis column of each displacement and velocity sensor (``y``, ``y_dot``, ...).
-
-    The public ``Model.sensor_columns``; until the contract lands (CONTRACT.md) computed
-    here from the public ``basis`` and ``dof_names``.
-    """
-    try:
-        return dict(model.sensor_columns)
-    except AttributeError:  # until the contract lands
-        pass
-    B = model.basis
-    out = {d: B.q.start + i for i, d in enumerate(model.dof_names)}
-    out.update({f"{d}_dot": B.qd.start + i for i, d in enumerate(model.dof_names)})
-    return out
-
-
 def _check(model, sensors):
     """Everything the block assembly cannot build, as a ``TypeError`` or ``ValueError``
     before any work; returns :func:`_sensor_plan`."""
@@ -349,7 +334,7 @@ def _check(model, sensors):
             f"the block assembly takes a Model, got {type(model).__name__}; a ControlledModel "
             "has its own closed_loop"
         )
-    known = {"alpha_ctrl", "dp", *_sensor_columns(model)}
+    known = {"alpha_ctrl", "dp", *model.sensor_columns}
     for c in model.controllers:
         bad = [s for s in c.signals if s not in known]
         if bad:
@@ -539,22 +524,6 @@ def closed_loop(model, U) -> ct.StateSpace:
         states=list(model.state_names),
         name=sysname(model.label),
     )
-
-
-def sysname(text) -> str:
-    """A python-control system name from a label (``'.'`` is not allowed there).
-
-    Parameters
-    ----------
-    text : object
-        The label (converted with ``str``).
-
-    Returns
-    -------
-    str
-        The label with every ``'.'`` replaced by ``'_'``.
-    """
-    return str(text).replace(".", "_")
 
 
 def interconnect_plant(model, U, eps_ctrl=None, eps_p=None) -> ct.StateSpace:
