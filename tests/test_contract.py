@@ -19,7 +19,6 @@ external model's exact frequency matrix singular).
 from __future__ import annotations
 
 import dataclasses
-import inspect
 import math
 
 import numpy as np
@@ -267,7 +266,8 @@ def test_gust_and_marching():
 
 def test_exact_frequency_matrix_is_singular_at_the_package_flutter_point():
     """Theodorsen's exact flutter point of the package's section (frequency_flutter) makes
-    the external model's ``frequency_matrix`` singular."""
+    the external model's ``frequency_matrix`` singular, and the frequency-domain solution
+    of the external model finds it."""
     ext, own = reference_pair()
     pt = frequency.frequency_flutter(own, k_range=(0.05, 3.0)).points[0]
     D = ext.frequency_matrix(pt.U, 1j * pt.omega)
@@ -277,8 +277,10 @@ def test_exact_frequency_matrix_is_singular_at_the_package_flutter_point():
         np.linalg.svd(ext.frequency_matrix(pt.U, 1.1j * pt.omega), compute_uv=False)[-1]
         > 1e-3 * sv[0]
     )
-    if "frequency_matrix" not in inspect.getsource(frequency):
-        pytest.skip("the frequency-domain solution does not take a contract model yet")
+    # the package's solution on the external model (its frequency_matrix polished from its
+    # own sweep) against the fixed-k scan of the package's section: another route
+    got = frequency.frequency_flutter(ext, U_range=U_RANGE).points[0]
+    assert abs(got.U / pt.U - 1) < 1e-9 and abs(got.omega / pt.omega - 1) < 1e-9
 
 
 def test_the_minimal_model_of_docs_contract_md():

@@ -178,12 +178,8 @@ def test_user_state_space_controller_frequency_domain_equals_the_sweep():
         ct.ss([], [], [], [[g]], inputs=["dp"], outputs=["beta_set"]),
         eps_p=-0.8,
     )
-    from aeroservo.model.frequency_form import section_frequency_matrix
-
     s = 40j
-    assert np.allclose(
-        section_frequency_matrix(static, 60.0, s), section_frequency_matrix(m, 60.0, s), rtol=1e-12
-    )
+    assert np.allclose(static.frequency_matrix(60.0, s), m.frequency_matrix(60.0, s), rtol=1e-12)
 
 
 def _rational_fit(n, k_min=1e-3, k_max=1e2):
@@ -238,3 +234,21 @@ def test_neutral_points_of_any_model_from_its_frequency_matrix():
     flutter, div = _sweep_limits(m, 300.0)
     assert [p.U for p in own.points] == pytest.approx(flutter, rel=1e-9)
     assert list(own.divergence) == pytest.approx(div, rel=1e-9)
+
+
+def test_frequency_flutter_of_a_wing_through_its_frequency_matrix():
+    """A wing has no fixed-k form: frequency_flutter solves its own frequency_matrix from
+    its sweep's starts.  Second routes: the wing's exact_flutter (a secant on its neutral
+    eigenvalue, docs/wing.md (W.13)) and its closed-form divergence speed."""
+    from aeroservo.model.strips import SpanTable, uniform_modes
+    from aeroservo.model.wing import WingModel
+
+    # Patil, Hodges and Cesnik's (2001) HALE wing, as in tests/test_wing.py
+    hale = SpanTable.uniform(16.0, 1.0, 0.5, 0.5, 0.75, 0.1, 2e4, 1e4)
+    w = WingModel(hale, uniform_modes(hale, 4, 2), rho=0.0889, indicial=JONES, n_strips=8)
+    res = frequency_flutter(w, U_range=(5.0, 60.0))
+    r = stability(w, (5.0, 60.0), 40)
+    U, om = w.exact_flutter(r.flutter_speed, r.flutter.frequency)
+    assert res.flutter_speed == pytest.approx(U, rel=1e-8)
+    assert res.points[0].omega == pytest.approx(om, rel=1e-8)
+    assert res.divergence_speed == pytest.approx(w.divergence_speed(), rel=1e-9)

@@ -35,7 +35,9 @@ import scipy.linalg as sla
 from scipy.optimize import brentq, linear_sum_assignment
 
 from .._io import ResultMixin
+from ..model.descriptor import Model
 from ..model.frequency_form import FrequencyForm, lift_deficiency, theodorsen_C
+from ..model.plant import ControlledModel
 
 __all__ = [
     "theodorsen_C",
@@ -239,15 +241,21 @@ def _track(form, ks, C, sigma):
     return np.array(P)
 
 
-def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U_max=None):
+def frequency_flutter(
+    model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U_max=None, *, U_range=None
+):
     """Neutral points and divergence of the frequency-domain equation (module docstring).
 
     Parameters
     ----------
-    model : Model or ControlledModel
+    model : Model, ControlledModel or any contract model with ``frequency_matrix``
         The section with any flap modes, built-in controllers (each one's transfer at
         ``s = iω``: :mod:`aeroservo.model.frequency_form`) and actuator lags, or a user's
-        (speed-independent) ``control.StateSpace`` closed around the plant.
+        (speed-independent) ``control.StateSpace`` closed around the plant: scanned over
+        ``k`` (module notes).  Any other model (a wing, a user's model): its
+        ``model.frequency_matrix`` solved from the starts of its speed sweep
+        (:func:`neutral_points`; ``C`` and the ``k`` scan do not apply, its own
+        aerodynamics are in its matrix).
     C : None, 'theodorsen', IndicialSet or callable
         Lift deficiency; default Theodorsen's exact ``C(k)``.
     k_range : (float, float)
@@ -258,16 +266,27 @@ def frequency_flutter(model, C=None, k_range=(0.01, 5.0), n_k=600, xtol=1e-15, U
         Absolute tolerance on ``k`` of the refinement.
     U_max : float, optional
         Drop neutral points and divergence speeds faster than this.
+    U_range : (float, float), optional
+        Speeds of the starting sweep of a model other than the section [m/s] (default
+        1 .. ``U_max`` or 300).
 
     Returns
     -------
     FrequencyFlutterResult
     """
+    if not isinstance(model, (Model, ControlledModel)):  # no fixed-k form: its own D(s; U)
+        if U_range is None:
+            U_range = (1.0, 300.0 if U_max is None else float(U_max))
+        return neutral_points(model, U_range, U_max=U_max)
     k_min, k_max = (float(v) for v in k_range)
     if not 0 < k_min < k_max:
         raise ValueError(f"k_range={k_range!r} must satisfy 0 < k_min < k_max")
     lift_deficiency(C)
-    form = FrequencyForm(model)
+    form = (
+        FrequencyForm(model.model, model)
+        if isinstance(model, ControlledModel)
+        else FrequencyForm(model)
+    )
     sigma = form.section.omega_alpha
     ks = np.geomspace(k_min, k_max, int(n_k))
     P = _track(form, ks, C, sigma)

@@ -930,3 +930,10 @@ class Model(ModelBase):
     def divergence_speed(self) -> float | None:
         """Static divergence speed of the rigid section [m/s] (docs/theory.md §5)."""
         return self.section.divergence_speed()
+
+    def frequency_matrix(self, U, s, C=None):
+        """The exact frequency-domain dynamic matrix ``D(s; U0)`` (docs/theory.md (T.127)):
+        :func:`aeroservo.model.frequency_form.section_frequency_matrix`."""
+        from .frequency_form import section_frequency_matrix
+
+        return section_frequency_matrix(self, U, s, C)

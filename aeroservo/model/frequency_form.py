@@ -33,7 +33,6 @@ from scipy.special import hankel2
 from . import signals
 from .aerodynamics import IndicialSet
 from .controllers import lag_rate
-from .plant import ControlledModel
 
 __all__ = ["theodorsen_C", "lift_deficiency", "FrequencyForm", "section_frequency_matrix"]
 
@@ -119,9 +118,10 @@ class FrequencyForm:
 
     Parameters
     ----------
-    model : Model or ControlledModel
-        The section with any flap modes, built-in controllers and actuators; or a user's
-        controller closed around the plant (``K(s) = D_K + C_K (sI - A_K)⁻¹ B_K``).
+    model : Model
+        The section with any flap modes, built-in controllers and actuators.
+    user : ControlledModel, optional
+        A user's controller closed around ``model`` (``K(s) = D_K + C_K (sI - A_K)⁻¹ B_K``).
 
     Attributes
     ----------
@@ -135,10 +135,10 @@ class FrequencyForm:
         Actuator poles ``λ_j`` [1/s] (``None`` for a mode without lag).
     """
 
-    def __init__(self, model):
-        self.user = model if isinstance(model, ControlledModel) else None
-        if self.user is not None:
-            model = self.user.model  # the plant; the user's K(s) is closed around it
+    def __init__(self, model, user=None):
+        self.user = user  # the user's K(s) closed around the plant ``model``
+        if user is not None and user.model is not model:
+            raise ValueError(f"user={user!r} is not closed around model={model!r}")
         self.model = model
         sec, lc = model.section, model.loads
         nq, nf = model.nq, model.nf
@@ -389,7 +389,7 @@ def _add(p, q):
     return (lo, out)
 
 
-def section_frequency_matrix(model, U, s, C=None) -> np.ndarray:
+def section_frequency_matrix(model, U, s, C=None, user=None) -> np.ndarray:
     """The frequency-domain dynamic matrix ``D(s; U0)`` of a section model, docs/theory.md (T.127).
 
     Structure, the loads with the lift deficiency ``C(k)`` at ``k = s b/(i U0)``, the
@@ -398,15 +398,16 @@ def section_frequency_matrix(model, U, s, C=None) -> np.ndarray:
 
     Parameters
     ----------
-    model : Model or ControlledModel
-        The section model (any flap modes, built-in controllers, actuator lags), or a
-        user's ``control.StateSpace`` closed around the plant (its ``K(s)`` at ``s``).
+    model : Model
+        The section model (any flap modes, built-in controllers, actuator lags).
     U : float
         Flow speed [m/s], finite and > 0.
     s : complex
         Laplace variable [1/s]; ``iω`` for harmonic motion at ``ω`` [rad/s].
     C : None, 'theodorsen', IndicialSet or callable
         Lift deficiency; default Theodorsen's exact function.
+    user : ControlledModel, optional
+        A user's ``control.StateSpace`` closed around ``model`` (its ``K(s)`` at ``s``).
 
     Returns
     -------
@@ -420,4 +421,4 @@ def section_frequency_matrix(model, U, s, C=None) -> np.ndarray:
     s = complex(s)
     if not (math.isfinite(s.real) and math.isfinite(s.imag)):
         raise ValueError(f"s={s!r} must be finite")
-    return FrequencyForm(model).matrix(float(U), s, C)
+    return FrequencyForm(model, user).matrix(float(U), s, C)

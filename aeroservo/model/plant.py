@@ -693,6 +693,14 @@ class ControlledModel(ModelBase):
         E, A, _ = self.descriptor(U)
         return np.linalg.eigvals(np.linalg.solve(E, A))
 
+    def frequency_matrix(self, U, s, C=None):
+        """The exact frequency-domain dynamic matrix ``D(s; U0)`` with the controller's
+        ``K(s)`` (docs/theory.md (T.127)):
+        :func:`aeroservo.model.frequency_form.section_frequency_matrix`."""
+        from .frequency_form import section_frequency_matrix
+
+        return section_frequency_matrix(self.model, U, s, C, user=self)
+
     def __repr__(self):
         return (
             f"ControlledModel({self.model.label!r}, signals={self.signals}, "
