@@ -252,6 +252,31 @@ def test_root_locus_and_tuning_functions_take_the_loop():
     assert abs(ug.k_u / K_u - 1) < 1e-9
 
 
+def test_tuning_and_gain_scaling_locus_of_its_loop():
+    """``tune`` scales the external model's loop through its loop transfer: the stable
+    speed interval of each tuned gain is that of the model's own descriptor with ``g_d``
+    times it (a second formulation); the gain-scaling locus of its one loop crosses where
+    its own descriptor with ``g_d`` times the gain has ``Re λ = 0`` (Brent's method)."""
+    from scipy.optimize import brentq
+
+    ext, _ = reference_pair(g_d=20.0)
+    U, speeds = 40.0, (5.0, 150.0)
+    res = tuning.tune(ext, U, rules=["P", "PID"], U_range=speeds, loop="pitch rate")
+    for row in res.rows:
+        own = stability.stability(ext.replace(g_d=20.0 * row.k_p), speeds).stable_intervals
+        iv = next(i for i in own if i.lo <= U <= i.hi)
+        assert abs(row.stable_interval.lo / iv.lo - 1) < 1e-9
+        assert abs(row.stable_interval.hi / iv.hi - 1) < 1e-9
+    rl = loci.gain_scaling_locus(ext, U)
+    k = rl.critical_gain
+
+    def top(g):
+        return stability.eigenvalues(ext.replace(g_d=20.0 * g), U)[0].real.max()
+
+    assert abs(brentq(top, 0.5 * k, 1.5 * k, xtol=1e-14) / k - 1) < 1e-9
+    assert abs(res.ultimate.k_u / k - 1) < 1e-9
+
+
 def test_gust_and_marching():
     ext, own = reference_pair(g_d=5.0)
     own_gust = gust.gust_step(own, 50.0, outputs=("L", "M"))

@@ -48,9 +48,10 @@ import control as ct
 import numpy as np
 import scipy.linalg as sla
 
-from .._checks import check_positive, check_scalar, check_speed
+from .._checks import as_speeds, check_positive, check_scalar, check_speed
 from .._io import ResultMixin
-from ..model.interface import Loop
+from ..errors import SingularLoopError
+from ..model.interface import Loop, ModelBase
 from .continuation import (
     DEFAULT_N,
     XTOL_REL,
@@ -63,6 +64,7 @@ from .stability import stability
 
 __all__ = [
     "Loop",
+    "LoopGainModel",
     "loop_transfer",
     "gain_scaling_locus",
     "closed_loop_poles",
@@ -128,6 +130,75 @@ def _open_loop(model, U, index, close_others=True) -> ct.StateSpace:
     """The loop transfer ``G = -K_i P_i`` of loop ``index`` at ``U``: ``model.open_loop``
     (docs/theory.md (T.125))."""
     return model.open_loop(U, index, close_others)
+
+
+class LoopGainModel(ModelBase):
+    """A contract model with one loop's gain times ``k``, built from its loop transfer.
+
+    At every speed the loop ``G = (A, b, c, d)`` of ``model.open_loop`` (the other loops
+    closed) closed with gain ``k``: ``ẋ = (A - k b c/(1 + k d)) x`` (docs/theory.md
+    (T.125)), the states ordered as ``model.state_names``.  ``k = 1`` is the model itself;
+    this is how the tuning scales the loop of a model it cannot rebuild with other gains.
+
+    Parameters
+    ----------
+    model : AeroelasticModel
+        With :attr:`~aeroservo.model.interface.ModelBase.loops`.
+    loop : int, str or Loop
+        The loop scaled.
+    k : float
+        Gain multiplier (nondimensional, finite, ``1 + k d ≠ 0``).
+    """
+
+    input_names = ("beta_set",)
+
+    def __init__(self, model, loop, k):
+        self.model, self.index = model, loop_index(model, loop)
+        self.k = check_scalar("k", k)
+        self.parameter, self.parameter_unit = model.parameter, model.parameter_unit
+        self.label = f"{loop_label(model, self.index)}, gain × {self.k:.6g}"
+        self.dof_names = tuple(model.dof_names)
+        self.state_names = list(model.state_names)
+        self.state_groups = list(model.state_groups)
+
+    def _order(self, G):
+        """The model's states among the loop's: by name, or in order if it names none."""
+        names = list(G.state_labels)
+        if sorted(names) == sorted(self.state_names):
+            return [names.index(n) for n in self.state_names]
+        if len(names) == len(self.state_names) and not set(names) & set(self.state_names):
+            return list(range(len(names)))
+        raise ValueError(
+            f"the loop transfer of {self.model.label!r} has states {names}, not the "
+            f"model's {self.state_names}: its loop gain cannot be scaled state by state"
+        )
+
+    def descriptor(self, U):
+        U = as_speeds(U)
+        n, k = len(self.state_names), self.k
+        E, A, B = np.broadcast_to(np.eye(n), (U.size, n, n)).copy(), [], []
+        for u in U:
+            G = self.model.open_loop(float(u), self.index)
+            i = self._order(G)
+            a, b, c, d = (np.asarray(M, dtype=float) for M in (G.A, G.B, G.C, G.D))
+            a, b, c = a[np.ix_(i, i)], b[i], c[:, i]
+            den = 1.0 + k * d[0, 0]
+            if not abs(den) > 1e-14:
+                raise SingularLoopError(
+                    f"{self.label} at {self.parameter}={u:g}: 1 + k d = 0, a pole at infinity"
+                )
+            A.append(a - (k / den) * b @ c)
+            B.append(b / den)
+        return E, np.array(A), np.array(B)
+
+    def state_scale(self, U):
+        return self.model.state_scale(U)
+
+    def replace(self, **changes):
+        k = changes.pop("k", self.k)
+        return LoopGainModel(
+            self.model.replace(**changes) if changes else self.model, self.index, k
+        )
 
 
 def loop_transfer(model, U, loop=None, close_others=True) -> ct.StateSpace:
@@ -242,7 +313,7 @@ def gain_problem(loop, model=None, U=None) -> Problem:
         m = np.asarray(k).size
         return np.broadcast_to(E1, (m, n, n)), np.broadcast_to(A1, (m, n, n))
 
-    if model is not None:
+    if model is not None and len(model.state_names) == n:
         nq = len(model.dof_names)
         w = np.asarray(model.state_scale([float(U)]))[0, nq:]
         keep, groups = tuple(range(nq, n)), tuple(model.state_groups)[nq:]
@@ -545,15 +616,21 @@ def scaling_problem(model, U) -> Problem:
     without controllers and ``E₀ + ΔE, A₀ + ΔA`` that of the model (exact: the rows are
     linear in the gains).
 
+    With one loop (any model of the contract) this is that loop's :func:`gain_problem`
+    (``model.open_loop``); with several, ``model.replace(controller=None)`` must give the
+    model without its controllers (the package's section models).
+
     Parameters
     ----------
-    model : Model
-        With at least one controller.
+    model : AeroelasticModel
+        With at least one loop (``model.loops``).
     U : float
         Flow speed [m/s].
     """
     loop_index(model, 0)
     U = check_speed(U, "U0")
+    if len(model.loops) == 1:
+        return gain_problem(model.open_loop(U, 0, False), model, U)
     E0, A0, _ = (M[0] for M in model.replace(controller=None).descriptor([U]))
     E1, A1, _ = (M[0] for M in model.descriptor([U]))
     dE, dA = E1 - E0, A1 - A0
@@ -602,8 +679,9 @@ def gain_scaling_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
 
     Parameters
     ----------
-    model : Model
-        With one or more controllers (their gains at ``k = 1``).
+    model : AeroelasticModel
+        With one or more loops (their gains at ``k = 1``; several: see
+        :func:`scaling_problem`).
     U : float
         Flow speed [m/s].
     gains, k_max

@@ -158,9 +158,12 @@ class UltimateGain:
 
     def describe(self) -> str:
         g = ", ".join(f"{k} = {v:.5g}" for k, v in self.gains.items())
+        section = math.isfinite(self.t_half)  # the package's section (its lag is known)
+        lag = f", t½ = {self.t_half:g} s" if section else ""
+        ref = "Table 1" if section else "the model's gains"
         return (
-            f"{self.label} at U0 = {self.U:g} m/s, t½ = {self.t_half:g} s: K_u = "
-            f"{self.k_u:.6g} × Table 1 ({g}); T_u = {self.T_u:.5g} s "
+            f"{self.label} at U0 = {self.U:g} m/s{lag}: K_u = "
+            f"{self.k_u:.6g} × {ref} ({g}); T_u = {self.T_u:.5g} s "
             f"({self.omega_u / (2 * math.pi):.4g} Hz, {self.kind}, {self.mode} mode); "
             f"control.margin: K_u = {self.margin_k_u:.6g}, "
             f"ω = {self.margin_omega_u:.6g} rad/s"
@@ -168,7 +171,11 @@ class UltimateGain:
 
 
 def _scaled(model, i, k):
-    """``model`` with controller ``i``'s gains times ``k`` (the others unchanged)."""
+    """``model`` with loop ``i``'s gains times ``k`` (the others unchanged): the section's
+    controller scaled in its descriptor (exact also where ``E`` is singular), any other
+    model's loop closed with gain ``k`` (:class:`~aeroservo.analysis.loci.LoopGainModel`)."""
+    if not isinstance(model, Model):
+        return loci.LoopGainModel(model, i, k)
     ctrls = list(model.controllers)
     ctrls[i] = ctrls[i].scaled(k)
     return model.replace(controller=ctrls[0] if len(ctrls) == 1 else tuple(ctrls))
