@@ -303,24 +303,34 @@ def gain_problem(loop, model=None, U=None) -> Problem:
     E1[0, 0] = d[0, 0]
     A1 = np.zeros((n, n))
     A1[0] = d[0, 0] * Ah[0] - r * ch
-    eye = np.eye(n)
+    if model is not None and len(model.state_names) == n:
+        return _affine_problem(np.eye(n), E1, Ah, A1, model, U, transform=Q)
+    w = np.ones(n)
+    names = tuple(loop.state_labels)
+    return _affine_problem(np.eye(n), E1, Ah, A1, None, U, Q, (w, ("",) * n, names, loop.name))
+
+
+def _affine_problem(E0, dE, A0, dA, model, U, transform=None, plain=None):
+    """The :class:`~aeroservo.analysis.continuation.Problem` of the pencil
+    ``E0 + k dE, A0 + k dA`` over ``k``: the model's displacement-state weights and groups
+    (or ``plain = (weights, groups, names, label)`` over every state without a model)."""
+    n = E0.shape[0]
 
     def matrices(k):
         k = np.asarray(k, dtype=float)[:, None, None]
-        return eye + k * E1, Ah + k * A1
+        return E0 + k * dE, A0 + k * dA
 
     def derivative(k):
         m = np.asarray(k).size
-        return np.broadcast_to(E1, (m, n, n)), np.broadcast_to(A1, (m, n, n))
+        return np.broadcast_to(dE, (m, n, n)), np.broadcast_to(dA, (m, n, n))
 
-    if model is not None and len(model.state_names) == n:
+    if plain is None:
         nq = len(model.dof_names)
         w = np.asarray(model.state_scale([float(U)]))[0, nq:]
         keep, groups = tuple(range(nq, n)), tuple(model.state_groups)[nq:]
         names, label = tuple(model.state_names), model.label
     else:
-        w = np.ones(n)
-        keep, groups, names, label = tuple(range(n)), ("",) * n, tuple(loop.state_labels), ""
+        (w, groups, names, label), keep = plain, tuple(range(n))
 
     def weights(k):
         return np.broadcast_to(w, (np.asarray(k).size, w.size))
@@ -331,10 +341,10 @@ def gain_problem(loop, model=None, U=None) -> Problem:
         keep,
         groups,
         derivative=derivative,
-        transform=Q,
+        transform=transform,
         parameter="k",
         unit="",
-        label=label or str(getattr(loop, "name", "")),
+        label=label,
         state_names=names,
     )
 
@@ -633,33 +643,7 @@ def scaling_problem(model, U) -> Problem:
         return gain_problem(model.open_loop(U, 0, False), model, U)
     E0, A0, _ = (M[0] for M in model.replace(controller=None).descriptor([U]))
     E1, A1, _ = (M[0] for M in model.descriptor([U]))
-    dE, dA = E1 - E0, A1 - A0
-    n, nq = E0.shape[0], len(model.dof_names)
-
-    def matrices(k):
-        k = np.asarray(k, dtype=float)[:, None, None]
-        return E0 + k * dE, A0 + k * dA
-
-    def derivative(k):
-        m = np.asarray(k).size
-        return np.broadcast_to(dE, (m, n, n)), np.broadcast_to(dA, (m, n, n))
-
-    w = np.asarray(model.state_scale([U]))[0, nq:]
-
-    def weights(k):
-        return np.broadcast_to(w, (np.asarray(k).size, w.size))
-
-    return Problem(
-        matrices,
-        weights,
-        tuple(range(nq, n)),
-        tuple(model.state_groups)[nq:],
-        derivative=derivative,
-        parameter="k",
-        unit="",
-        label=model.label,
-        state_names=tuple(model.state_names),
-    )
+    return _affine_problem(E0, E1 - E0, A0, A1 - A0, model, U)
 
 
 def _pencil_poles(problem, gains):
