@@ -131,3 +131,27 @@ def test_full_law_on_the_loop_equals_controlled_model():
     mine = np.sort_complex(mine)
     assert lam.size == mine.size
     assert np.abs(lam - mine).max() < 1e-9 * np.abs(lam).max()
+
+
+def test_tune_a_controlled_model_through_its_loop(ultimate):
+    """A ControlledModel (the Δp law of dp_08 frozen at its 60 m/s gain, a user's static
+    controller) is tuned through its loop transfer: its ultimate gain is the built-in
+    controller's (the section's own route, to 1e-9), and the stable interval of its P rule
+    is that of the ControlledModel's own descriptor with the gain times k_p."""
+    import control as ct
+
+    from aeroservo.model.plant import ControlledModel
+
+    m = reference_model("dp_08")
+    g = m.controller.gains(m, np.array([U]))["dp"][0]
+
+    def law(gain):
+        return ct.ss([], [], [], [[gain]], inputs=["dp"], outputs=["beta_set"])
+
+    cm = ControlledModel(m.replace(controller=None), law(g), eps_p=m.controller.eps_p)
+    res = tuning.tune(cm, U, rules=["P"])
+    assert abs(res.ultimate.k_u / ultimate["dp_08"].k_u - 1) < 1e-9
+    row = res.rows[0]
+    own = stability(cm.replace(controller=law(row.k_p * g)), (1.0, 300.0)).stable_intervals
+    iv = next(i for i in own if i.lo <= U <= i.hi)
+    assert abs(row.stable_interval.hi / iv.hi - 1) < 1e-9

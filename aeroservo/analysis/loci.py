@@ -211,10 +211,10 @@ def loop_transfer(model, U, loop=None, close_others=True) -> ct.StateSpace:
 
     Parameters
     ----------
-    model : Model
-        With a controller (the plant ``P`` from the descriptor of the model without that
-        controller, the gain row ``K`` of the controller, docs/theory.md (T.41)-(T.45),
-        paper (P.17)-(P.20)).
+    model : AeroelasticModel
+        With a loop (``model.loops``); its ``model.open_loop`` (for the section: the plant
+        ``P`` without that controller, the gain row ``K`` of the controller,
+        docs/theory.md (T.41)-(T.45), paper (P.17)-(P.20)).
     U : float
         Flow speed ``U0`` [m/s], > 0.
     loop : int, str or Loop, optional
@@ -557,8 +557,9 @@ def root_locus(
 
     Parameters
     ----------
-    model : Model
-        With a controller; its gains are the reference (``k = 1``).
+    model : AeroelasticModel
+        With a loop (``model.loops``, ``model.open_loop``); its gains are the reference
+        (``k = 1``).
     U : float
         Flow speed [m/s].
     gains : array_like, optional

@@ -443,8 +443,10 @@ def tune(
 
     Parameters
     ----------
-    model : Model
-        With a controller; its gains are the reference (Table 1 for ``reference_model``).
+    model : AeroelasticModel
+        With a loop; its gains are the reference (Table 1 for ``reference_model``).  The
+        section's controller is scaled in its descriptor, any other model's loop through
+        its loop transfer (:class:`~aeroservo.analysis.loci.LoopGainModel`).
     U : float
         Tuning speed [m/s].
     rules : sequence of str, optional
