@@ -174,6 +174,13 @@ class LoopGainModel(ModelBase):
         )
 
     def descriptor(self, U):
+        """``(E, A, B)`` of the loop closed with gain ``k``: ``E = I``, input ``beta_set``.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
+        """
         U = as_speeds(U)
         n, k = len(self.state_names), self.k
         E, A, B = np.broadcast_to(np.eye(n), (U.size, n, n)).copy(), [], []
@@ -192,6 +199,13 @@ class LoopGainModel(ModelBase):
         return E, np.array(A), np.array(B)
 
     def state_scale(self, U):
+        """The model's :meth:`state_scale`.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
+        """
         return self.model.state_scale(U)
 
     def replace(self, **changes):

@@ -933,7 +933,17 @@ class Model(ModelBase):
 
     def frequency_matrix(self, U, s, C=None):
         """The exact frequency-domain dynamic matrix ``D(s; U0)`` (docs/theory.md (T.127)):
-        :func:`aeroservo.model.frequency_form.section_frequency_matrix`."""
+        :func:`aeroservo.model.frequency_form.section_frequency_matrix`.
+
+        Parameters
+        ----------
+        U : float
+            Flow speed U0 [m/s].
+        s : complex
+            Laplace variable [1/s].
+        C : None, 'theodorsen', IndicialSet or callable
+            Lift deficiency; default Theodorsen's exact ``C(k)``.
+        """
         from .frequency_form import section_frequency_matrix
 
         return section_frequency_matrix(self, U, s, C)
