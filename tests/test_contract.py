@@ -19,7 +19,6 @@ external model's exact frequency matrix singular).
 from __future__ import annotations
 
 import dataclasses
-import inspect
 import math
 
 import numpy as np
@@ -240,10 +239,6 @@ def test_root_locus_and_ultimate_gain_on_its_loop():
     assert stability.eigenvalues(ext.replace(g_d=20.0 * kp), U)[0].real.max() < 0
 
 
-@pytest.mark.skipif(
-    "loop" not in inspect.signature(loci.root_locus).parameters,
-    reason="loci.root_locus and tuning.ultimate_gain do not take a loop of a contract model yet",
-)
 def test_root_locus_and_tuning_functions_take_the_loop():
     ext, _ = reference_pair(g_d=20.0)
     U = 40.0
@@ -254,7 +249,32 @@ def test_root_locus_and_tuning_functions_take_the_loop():
         < 1e-9
     )
     ug = tuning.ultimate_gain(ext, U, loop="pitch rate")
-    assert abs(ug.K_u / K_u - 1) < 1e-9
+    assert abs(ug.k_u / K_u - 1) < 1e-9
+
+
+def test_tuning_and_gain_scaling_locus_of_its_loop():
+    """``tune`` scales the external model's loop through its loop transfer: the stable
+    speed interval of each tuned gain is that of the model's own descriptor with ``g_d``
+    times it (a second formulation); the gain-scaling locus of its one loop crosses where
+    its own descriptor with ``g_d`` times the gain has ``Re λ = 0`` (Brent's method)."""
+    from scipy.optimize import brentq
+
+    ext, _ = reference_pair(g_d=20.0)
+    U, speeds = 40.0, (5.0, 150.0)
+    res = tuning.tune(ext, U, rules=["P", "PID"], U_range=speeds, loop="pitch rate")
+    for row in res.rows:
+        own = stability.stability(ext.replace(g_d=20.0 * row.k_p), speeds).stable_intervals
+        iv = next(i for i in own if i.lo <= U <= i.hi)
+        assert abs(row.stable_interval.lo / iv.lo - 1) < 1e-9
+        assert abs(row.stable_interval.hi / iv.hi - 1) < 1e-9
+    rl = loci.gain_scaling_locus(ext, U)
+    k = rl.critical_gain
+
+    def top(g):
+        return stability.eigenvalues(ext.replace(g_d=20.0 * g), U)[0].real.max()
+
+    assert abs(brentq(top, 0.5 * k, 1.5 * k, xtol=1e-14) / k - 1) < 1e-9
+    assert abs(res.ultimate.k_u / k - 1) < 1e-9
 
 
 def test_gust_and_marching():
@@ -271,7 +291,8 @@ def test_gust_and_marching():
 
 def test_exact_frequency_matrix_is_singular_at_the_package_flutter_point():
     """Theodorsen's exact flutter point of the package's section (frequency_flutter) makes
-    the external model's ``frequency_matrix`` singular."""
+    the external model's ``frequency_matrix`` singular, and the frequency-domain solution
+    of the external model finds it."""
     ext, own = reference_pair()
     pt = frequency.frequency_flutter(own, k_range=(0.05, 3.0)).points[0]
     D = ext.frequency_matrix(pt.U, 1j * pt.omega)
@@ -281,8 +302,10 @@ def test_exact_frequency_matrix_is_singular_at_the_package_flutter_point():
         np.linalg.svd(ext.frequency_matrix(pt.U, 1.1j * pt.omega), compute_uv=False)[-1]
         > 1e-3 * sv[0]
     )
-    if "frequency_matrix" not in inspect.getsource(frequency):
-        pytest.skip("the frequency-domain solution does not take a contract model yet")
+    # the package's solution on the external model (its frequency_matrix polished from its
+    # own sweep) against the fixed-k scan of the package's section: another route
+    got = frequency.frequency_flutter(ext, U_range=U_RANGE).points[0]
+    assert abs(got.U / pt.U - 1) < 1e-9 and abs(got.omega / pt.omega - 1) < 1e-9
 
 
 def test_the_minimal_model_of_docs_contract_md():

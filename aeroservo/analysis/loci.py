@@ -48,9 +48,10 @@ import control as ct
 import numpy as np
 import scipy.linalg as sla
 
-from .._checks import check_positive, check_scalar, check_speed
+from .._checks import as_speeds, check_positive, check_scalar, check_speed
 from .._io import ResultMixin
 from ..errors import SingularLoopError
+from ..model.interface import Loop, ModelBase
 from .continuation import (
     DEFAULT_N,
     XTOL_REL,
@@ -63,6 +64,7 @@ from .stability import stability
 
 __all__ = [
     "Loop",
+    "LoopGainModel",
     "loop_transfer",
     "gain_scaling_locus",
     "closed_loop_poles",
@@ -78,43 +80,9 @@ __all__ = [
 ]
 
 
-def _sysname(text) -> str:
-    """A python-control system name (no ``'.'``)."""
-    return str(text).replace(".", "_")
-
-
 def _loops(model) -> tuple:
-    """``Loop(name, sensor, flaps)`` of each built-in feedback loop, in order: ``model.loops``.
-
-    Until the contract lands (``loops``, CONTRACT.md) a model without that member gets
-    the same from the public ``Model.controllers`` and ``Controller.weights``: a name is
-    the controller's label (``'dp'``, ``'aoa'``, ``'heave'``), numbered (``'dp2'``) where
-    labels repeat.
-    """
-    try:
-        return tuple(model.loops)
-    except AttributeError:  # until the contract lands
-        pass
-    ctrls = model.controllers
-    labels = [c.label for c in ctrls]
-    out = []
-    for i, c in enumerate(ctrls):
-        name = c.label if labels.count(c.label) == 1 else f"{c.label}{i + 1}"
-        sensor = c.signals[0] if len(c.signals) == 1 else tuple(c.signals)
-        flaps = tuple(int(j) for j in np.flatnonzero(c.weights(model.nf)))
-        out.append(Loop(name, sensor, flaps))
-    return tuple(out)
-
-
-@dataclass(frozen=True)
-class Loop:
-    """One built-in controller's loop: its ``name``, the ``sensor`` signal(s) it reads and
-    the flap modes it drives (until the contract's ``Loop`` lands, CONTRACT.md; then this
-    is that record)."""
-
-    name: str
-    sensor: tuple
-    flaps: tuple
+    """``Loop(name, sensor, flaps)`` of each built-in feedback loop, in order: ``model.loops``."""
+    return tuple(model.loops)
 
 
 def loop_index(model, loop) -> int:
@@ -132,7 +100,7 @@ def loop_index(model, loop) -> int:
     int
     """
     loops = _loops(model)
-    label = getattr(model, "label", model)
+    label = model.label
     if not loops:
         raise ValueError(
             f"{label!r} has no controller: a root locus over a controller gain needs one "
@@ -158,62 +126,93 @@ def loop_index(model, loop) -> int:
     )
 
 
-def _state_columns(model) -> list:
-    """Basis columns of the states ``[q̇, q, z, β_ctrl (lag modes)]`` (public ``basis``)."""
-    Bs = model.basis
-    cols = list(range(Bs.qd.start, Bs.qd.stop)) + list(range(Bs.q.start, Bs.q.stop))
-    cols += list(range(Bs.z.start, Bs.z.stop))
-    return cols + [Bs.bc + j for j in model.lag_flaps]
-
-
 def _open_loop(model, U, index, close_others=True) -> ct.StateSpace:
-    """The loop transfer ``G = -K_i P_i`` of loop ``index`` at ``U``: ``model.open_loop``.
+    """The loop transfer ``G = -K_i P_i`` of loop ``index`` at ``U``: ``model.open_loop``
+    (docs/theory.md (T.125))."""
+    return model.open_loop(U, index, close_others)
 
-    Until the contract lands (``open_loop``, CONTRACT.md) a model without that member
-    gets it computed here (module notes) from the public ``descriptor`` and ``rows``.  ``P_i`` runs from the controller's command
-    ``β_set`` (entering mode ``j`` with its weight ``w_j``, as ``β_off,j`` does) to its
-    sensor signals, with the other controllers closed (``close_others``) or removed;
-    ``K_i`` is its gain row.
+
+class LoopGainModel(ModelBase):
+    """A contract model with one loop's gain times ``k``, built from its loop transfer.
+
+    At every speed the loop ``G = (A, b, c, d)`` of ``model.open_loop`` (the other loops
+    closed) closed with gain ``k``: ``ẋ = (A - k b c/(1 + k d)) x`` (docs/theory.md
+    (T.125)), the states ordered as ``model.state_names``.  ``k = 1`` is the model itself;
+    this is how the tuning scales the loop of a model it cannot rebuild with other gains.
+
+    Parameters
+    ----------
+    model : AeroelasticModel
+        With :attr:`~aeroservo.model.interface.ModelBase.loops`.
+    loop : int, str or Loop
+        The loop scaled.
+    k : float
+        Gain multiplier (nondimensional, finite, ``1 + k d ≠ 0``).
     """
-    try:
-        return model.open_loop(U, index, close_others)
-    except AttributeError:  # until the contract lands
-        pass
-    ctrls = model.controllers
-    ci = ctrls[index]
-    others = tuple(c for i, c in enumerate(ctrls) if i != index) if close_others else ()
-    mo = model.replace(controller=others or None)
-    E, A, B = (M[0] for M in mo.descriptor([U]))
-    if np.linalg.svd(E, compute_uv=False).min() <= 1e-13 * np.abs(E).max():
-        raise SingularLoopError(
-            f"{model.label} at U0={U} m/s: the loops other than {index} are singular here "
-            "(one eigenvalue at infinity); no loop transfer"
+
+    input_names = ("beta_set",)
+
+    def __init__(self, model, loop, k):
+        self.model, self.index = model, loop_index(model, loop)
+        self.k = check_scalar("k", k)
+        self.parameter, self.parameter_unit = model.parameter, model.parameter_unit
+        self.label = f"{loop_label(model, self.index)}, gain × {self.k:.6g}"
+        self.dof_names = tuple(model.dof_names)
+        self.state_names = list(model.state_names)
+        self.state_groups = list(model.state_groups)
+
+    def _order(self, G):
+        """The model's states among the loop's: by name, or in order if it names none."""
+        names = list(G.state_labels)
+        if sorted(names) == sorted(self.state_names):
+            return [names.index(n) for n in self.state_names]
+        if len(names) == len(self.state_names) and not set(names) & set(self.state_names):
+            return list(range(len(names)))
+        raise ValueError(
+            f"the loop transfer of {self.model.label!r} has states {names}, not the "
+            f"model's {self.state_names}: its loop gain cannot be scaled state by state"
         )
-    nf, nq, Bs = model.nf, model.nq, model.basis
-    w = ci.weights(nf)
-    Ax = np.linalg.solve(E, A)
-    Bu = np.linalg.solve(E, B[:, :nf] @ w)[:, None]
-    # K_i times the sensor signals: controller i's β_set (before its flap weights).
-    m0 = int(np.argmax(np.abs(w)))
-    r = model.replace(controller=ci).rows([U])["beta_set"][0, m0] / w[m0]
-    d = float(r[Bs.boffs][:nf] @ w)
-    if any(r[Bs.bc + j] for j in range(nf) if j not in model.lag_flaps):
-        # a sensor reading β_ctrl,j = β_cmd,j of a zero-lag mode (others' β_set + w_j β_set,i)
-        cmd = mo.rows([U])["beta_cmd"][0]
-        for j in (j for j in range(nf) if j not in model.lag_flaps):
-            r, d = r + r[Bs.bc + j] * cmd[j], d + r[Bs.bc + j] * w[j]
-    c = r[_state_columns(model)] + r[Bs.qdd] @ Ax[:nq]
-    d += float(r[Bs.qdd] @ Bu[:nq, 0])
-    return ct.ss(
-        Ax,
-        Bu,
-        -c[None, :],
-        [[-d]],
-        inputs=["beta_set"],
-        outputs=["loop"],
-        states=list(mo.state_names),
-        name=_sysname(f"G {model.label} {_loops(model)[index].name} U={U:g}"),
-    )
+
+    def descriptor(self, U):
+        """``(E, A, B)`` of the loop closed with gain ``k``: ``E = I``, input ``beta_set``.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
+        """
+        U = as_speeds(U)
+        n, k = len(self.state_names), self.k
+        E, A, B = np.broadcast_to(np.eye(n), (U.size, n, n)).copy(), [], []
+        for u in U:
+            G = self.model.open_loop(float(u), self.index)
+            i = self._order(G)
+            a, b, c, d = (np.asarray(M, dtype=float) for M in (G.A, G.B, G.C, G.D))
+            a, b, c = a[np.ix_(i, i)], b[i], c[:, i]
+            den = 1.0 + k * d[0, 0]
+            if not abs(den) > 1e-14:
+                raise SingularLoopError(
+                    f"{self.label} at {self.parameter}={u:g}: 1 + k d = 0, a pole at infinity"
+                )
+            A.append(a - (k / den) * b @ c)
+            B.append(b / den)
+        return E, np.array(A), np.array(B)
+
+    def state_scale(self, U):
+        """The model's :meth:`state_scale`.
+
+        Parameters
+        ----------
+        U : array_like, shape (k,)
+            Values of :attr:`parameter`.
+        """
+        return self.model.state_scale(U)
+
+    def replace(self, **changes):
+        k = changes.pop("k", self.k)
+        return LoopGainModel(
+            self.model.replace(**changes) if changes else self.model, self.index, k
+        )
 
 
 def loop_transfer(model, U, loop=None, close_others=True) -> ct.StateSpace:
@@ -226,10 +225,10 @@ def loop_transfer(model, U, loop=None, close_others=True) -> ct.StateSpace:
 
     Parameters
     ----------
-    model : Model
-        With a controller (the plant ``P`` from the descriptor of the model without that
-        controller, the gain row ``K`` of the controller, docs/theory.md (T.41)-(T.45),
-        paper (P.17)-(P.20)).
+    model : AeroelasticModel
+        With a loop (``model.loops``); its ``model.open_loop`` (for the section: the plant
+        ``P`` without that controller, the gain row ``K`` of the controller,
+        docs/theory.md (T.41)-(T.45), paper (P.17)-(P.20)).
     U : float
         Flow speed ``U0`` [m/s], > 0.
     loop : int, str or Loop, optional
@@ -318,24 +317,34 @@ def gain_problem(loop, model=None, U=None) -> Problem:
     E1[0, 0] = d[0, 0]
     A1 = np.zeros((n, n))
     A1[0] = d[0, 0] * Ah[0] - r * ch
-    eye = np.eye(n)
+    if model is not None and len(model.state_names) == n:
+        return _affine_problem(np.eye(n), E1, Ah, A1, model, U, transform=Q)
+    w = np.ones(n)
+    names = tuple(loop.state_labels)
+    return _affine_problem(np.eye(n), E1, Ah, A1, None, U, Q, (w, ("",) * n, names, loop.name))
+
+
+def _affine_problem(E0, dE, A0, dA, model, U, transform=None, plain=None):
+    """The :class:`~aeroservo.analysis.continuation.Problem` of the pencil
+    ``E0 + k dE, A0 + k dA`` over ``k``: the model's displacement-state weights and groups
+    (or ``plain = (weights, groups, names, label)`` over every state without a model)."""
+    n = E0.shape[0]
 
     def matrices(k):
         k = np.asarray(k, dtype=float)[:, None, None]
-        return eye + k * E1, Ah + k * A1
+        return E0 + k * dE, A0 + k * dA
 
     def derivative(k):
         m = np.asarray(k).size
-        return np.broadcast_to(E1, (m, n, n)), np.broadcast_to(A1, (m, n, n))
+        return np.broadcast_to(dE, (m, n, n)), np.broadcast_to(dA, (m, n, n))
 
-    if model is not None:
+    if plain is None:
         nq = len(model.dof_names)
         w = np.asarray(model.state_scale([float(U)]))[0, nq:]
         keep, groups = tuple(range(nq, n)), tuple(model.state_groups)[nq:]
         names, label = tuple(model.state_names), model.label
     else:
-        w = np.ones(n)
-        keep, groups, names, label = tuple(range(n)), ("",) * n, tuple(loop.state_labels), ""
+        (w, groups, names, label), keep = plain, tuple(range(n))
 
     def weights(k):
         return np.broadcast_to(w, (np.asarray(k).size, w.size))
@@ -346,10 +355,10 @@ def gain_problem(loop, model=None, U=None) -> Problem:
         keep,
         groups,
         derivative=derivative,
-        transform=Q,
+        transform=transform,
         parameter="k",
         unit="",
-        label=label or str(getattr(loop, "name", "")),
+        label=label,
         state_names=names,
     )
 
@@ -562,8 +571,9 @@ def root_locus(
 
     Parameters
     ----------
-    model : Model
-        With a controller; its gains are the reference (``k = 1``).
+    model : AeroelasticModel
+        With a loop (``model.loops``, ``model.open_loop``); its gains are the reference
+        (``k = 1``).
     U : float
         Flow speed [m/s].
     gains : array_like, optional
@@ -631,44 +641,24 @@ def scaling_problem(model, U) -> Problem:
     without controllers and ``E₀ + ΔE, A₀ + ΔA`` that of the model (exact: the rows are
     linear in the gains).
 
+    With one loop (any model of the contract) this is that loop's :func:`gain_problem`
+    (``model.open_loop``); with several, ``model.replace(controller=None)`` must give the
+    model without its controllers (the package's section models).
+
     Parameters
     ----------
-    model : Model
-        With at least one controller.
+    model : AeroelasticModel
+        With at least one loop (``model.loops``).
     U : float
         Flow speed [m/s].
     """
     loop_index(model, 0)
     U = check_speed(U, "U0")
+    if len(model.loops) == 1:
+        return gain_problem(model.open_loop(U, 0, False), model, U)
     E0, A0, _ = (M[0] for M in model.replace(controller=None).descriptor([U]))
     E1, A1, _ = (M[0] for M in model.descriptor([U]))
-    dE, dA = E1 - E0, A1 - A0
-    n, nq = E0.shape[0], len(model.dof_names)
-
-    def matrices(k):
-        k = np.asarray(k, dtype=float)[:, None, None]
-        return E0 + k * dE, A0 + k * dA
-
-    def derivative(k):
-        m = np.asarray(k).size
-        return np.broadcast_to(dE, (m, n, n)), np.broadcast_to(dA, (m, n, n))
-
-    w = np.asarray(model.state_scale([U]))[0, nq:]
-
-    def weights(k):
-        return np.broadcast_to(w, (np.asarray(k).size, w.size))
-
-    return Problem(
-        matrices,
-        weights,
-        tuple(range(nq, n)),
-        tuple(model.state_groups)[nq:],
-        derivative=derivative,
-        parameter="k",
-        unit="",
-        label=model.label,
-        state_names=tuple(model.state_names),
-    )
+    return _affine_problem(E0, E1 - E0, A0, A1 - A0, model, U)
 
 
 def _pencil_poles(problem, gains):
@@ -688,8 +678,9 @@ def gain_scaling_locus(model, U, gains=None, k_max=None) -> RootLocusResult:
 
     Parameters
     ----------
-    model : Model
-        With one or more controllers (their gains at ``k = 1``).
+    model : AeroelasticModel
+        With one or more loops (their gains at ``k = 1``; several: see
+        :func:`scaling_problem`).
     U : float
         Flow speed [m/s].
     gains, k_max
