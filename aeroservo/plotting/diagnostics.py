@@ -364,6 +364,103 @@ def _arrows(ax, x, y, color, n=4, reverse=False):
         )
 
 
+def _loop_axes():
+    """A new figure's magnitude, phase and Nyquist axes (phase sharing the frequency)."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(12.5, 5.2), layout="constrained")
+    gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 1))
+    a1 = fig.add_subplot(gs[0, 0])
+    a2 = fig.add_subplot(gs[1, 0], sharex=a1)
+    a3 = fig.add_subplot(gs[:, 1])
+    return np.array([a1, a2, a3])
+
+
+def _margin_marks(a1, a2, resp, mark):
+    """The gain margin (at the phase crossover) and the phase margin (at ``|G| = 1``) in
+    both Bode panels."""
+    gm, fg = resp.gain_margin, resp.f_gain_margin
+    if np.isfinite(gm) and np.isfinite(fg):
+        a1.plot([fg, fg], [1.0 / gm, 1.0], color=mark, lw=2.5)
+        a1.plot(
+            [fg],
+            [1.0 / gm],
+            "o",
+            color=mark,
+            label=f"gain margin GM = {gm:.3g} at {fg:.3g} Hz\n(Nyquist: $-1/$GM = {-1 / gm:.3g})",
+        )
+        a2.plot([fg], [-180.0], "o", color=mark)
+    pm, fp = resp.phase_margin, resp.f_phase_margin
+    if np.isfinite(pm) and np.isfinite(fp):
+        p_at = -180.0 + pm
+        purple = OKABE_ITO["reddish purple"]
+        label = f"phase margin PM = {pm:.3g}° at {fp:.3g} Hz"
+        a1.plot([fp], [1.0], "D", color=purple, label=label)
+        a2.plot([fp, fp], [-180.0, p_at], color=purple, lw=2.5)
+        a2.plot([fp], [p_at], "D", color=purple)
+
+
+def _bode_legend(a1, a2, ultimate_gain):
+    """One legend beside the magnitude panel for both Bode panels (and ``K_u``)."""
+    from matplotlib.lines import Line2D
+
+    h1, l1 = a1.get_legend_handles_labels()
+    h2, l2 = a2.get_legend_handles_labels()
+    if ultimate_gain is not None:
+        ref = getattr(ultimate_gain, "reference", None) or {}
+        gains = ", ".join(f"{_math_name(k)} = {ultimate_gain.k_u * v:.4g}" for k, v in ref.items())
+        text = rf"Ziegler-Nichols $K_u$ = {ultimate_gain.k_u:.3g} × the model's gain"
+        h1.append(Line2D([], [], ls="none"))
+        l1.append(text + (f"\n(absolute: {gains})" if gains else ""))
+    legend_outside(a1, h1 + h2, l1 + l2)
+
+
+def _bode_panels(a1, a2, resp, col, mark, ultimate_gain):
+    """Magnitude and wrapped phase of the loop, margins marked, one legend."""
+    f, G = resp.frequency_hz, resp.response
+    label = r"$G(i\omega)$ (Nyquist: dashed for $\omega < 0$)"
+    a1.loglog(f, np.abs(G), color=col, lw=1.6, label=label)
+    phase, at = _wrap_phase(G)
+    fw = np.interp(at, np.arange(len(f)), f)
+    a2.semilogx(fw, phase, color=col, lw=1.6)
+    a2.axhline(-180.0, color="0.4", lw=0.8, ls=":", label="phase $-180°$ (crossover)")
+    a1.axhline(1.0, color="0.4", lw=0.8, ls=(0, (1, 3)), label=r"$|G| = 1$ (gain crossover)")
+    _margin_marks(a1, a2, resp, mark)
+    a2.set_ylim(-360, 0)
+    a2.set_yticks(np.arange(-360, 1, 90))
+    a1.set_ylabel(r"$|G(i\omega)|$ [-]")
+    a2.set_ylabel(r"phase of $G$ [deg]")
+    a2.set_xlabel(r"frequency $f = \omega/2\pi$ [Hz]")
+    _bode_legend(a1, a2, ultimate_gain)
+    a1.set_title(rf"{resp.label}: broken loop at $U_0$ = {resp.U:g} m/s")
+
+
+def _nyquist_panel(a3, resp, col, mark):
+    """The Nyquist curve near ``-1``, arrows toward increasing ``ω``, encirclements counted."""
+    G, gm = resp.response, resp.gain_margin
+    a3.plot(G.real, G.imag, color=col, lw=1.4)
+    a3.plot(G.real, -G.imag, color=col, lw=1.0, ls="--")
+    a3.plot([-1], [0], "+", color="k", ms=12, mew=2, label="critical point $-1$")
+    if np.isfinite(gm) and gm > 0:
+        a3.plot([-1.0 / gm], [0], "o", color=mark)
+    a3.axhline(0, color="0.6", lw=0.6)
+    a3.axvline(0, color="0.6", lw=0.6)
+    r = max(1.3, 1.5 / gm if np.isfinite(gm) and gm > 0 else 1.3)
+    a3.set_xlim(-r, r)
+    a3.set_ylim(-r, r)
+    a3.set_aspect("equal")
+    _arrows(a3, G.real, G.imag, col)
+    _arrows(a3, G.real, -G.imag, col, reverse=True)
+    a3.set_xlabel(r"$\mathrm{Re}\,G$ [-]")
+    a3.set_ylabel(r"$\mathrm{Im}\,G$ [-]")
+    n_cw = encirclements(G)
+    a3.set_title(
+        "Nyquist plot near $-1$ (arrows: $\\omega$ up)\n"
+        f"{n_cw} clockwise encirclement{'s' if n_cw != 1 else ''} of $-1$"
+    )
+    legend_outside(a3, side="below", ncol=2)
+
+
 def plot_loop_response(resp, axes=None, ultimate_gain=None):
     """Bode magnitude, phase and Nyquist plot of the broken loop, margins marked.
 
@@ -383,90 +480,11 @@ def plot_loop_response(resp, axes=None, ultimate_gain=None):
     axes : three matplotlib axes, optional
         Magnitude, phase, Nyquist.
     """
-    import matplotlib.pyplot as plt
-
     with rc_context():
         if axes is None:
-            fig = plt.figure(figsize=(12.5, 5.2), layout="constrained")
-            gs = fig.add_gridspec(2, 2, width_ratios=(1.3, 1))
-            a1 = fig.add_subplot(gs[0, 0])
-            a2 = fig.add_subplot(gs[1, 0], sharex=a1)
-            a3 = fig.add_subplot(gs[:, 1])
-            axes = np.array([a1, a2, a3])
+            axes = _loop_axes()
         a1, a2, a3 = axes
-        f, G = resp.frequency_hz, resp.response
         col, mark = OKABE_ITO["blue"], OKABE_ITO["vermillion"]
-        a1.loglog(
-            f,
-            np.abs(G),
-            color=col,
-            lw=1.6,
-            label=r"$G(i\omega)$ (Nyquist: dashed for $\omega < 0$)",
-        )
-        phase, at = _wrap_phase(G)
-        fw = np.interp(at, np.arange(len(f)), f)
-        a2.semilogx(fw, phase, color=col, lw=1.6)
-        a2.axhline(-180.0, color="0.4", lw=0.8, ls=":", label="phase $-180°$ (crossover)")
-        a1.axhline(1.0, color="0.4", lw=0.8, ls=(0, (1, 3)), label=r"$|G| = 1$ (gain crossover)")
-        gm, fg = resp.gain_margin, resp.f_gain_margin
-        if np.isfinite(gm) and np.isfinite(fg):
-            a1.plot([fg, fg], [1.0 / gm, 1.0], color=mark, lw=2.5)
-            a1.plot(
-                [fg],
-                [1.0 / gm],
-                "o",
-                color=mark,
-                label=f"gain margin GM = {gm:.3g} at {fg:.3g} Hz\n(Nyquist: $-1/$GM = {-1 / gm:.3g})",
-            )
-            a2.plot([fg], [-180.0], "o", color=mark)
-        pm, fp = resp.phase_margin, resp.f_phase_margin
-        if np.isfinite(pm) and np.isfinite(fp):
-            p_at = -180.0 + pm
-            a1.plot(
-                [fp],
-                [1.0],
-                "D",
-                color=OKABE_ITO["reddish purple"],
-                label=f"phase margin PM = {pm:.3g}° at {fp:.3g} Hz",
-            )
-            a2.plot([fp, fp], [-180.0, p_at], color=OKABE_ITO["reddish purple"], lw=2.5)
-            a2.plot([fp], [p_at], "D", color=OKABE_ITO["reddish purple"])
-        a2.set_ylim(-360, 0)
-        a2.set_yticks(np.arange(-360, 1, 90))
-        a1.set_ylabel(r"$|G(i\omega)|$ [-]")
-        a2.set_ylabel(r"phase of $G$ [deg]")
-        a2.set_xlabel(r"frequency $f = \omega/2\pi$ [Hz]")
-        h1, l1 = a1.get_legend_handles_labels()
-        h2, l2 = a2.get_legend_handles_labels()
-        if ultimate_gain is not None:
-            ref = getattr(ultimate_gain, "reference", None) or {}
-            gains = ", ".join(
-                f"{_math_name(k)} = {ultimate_gain.k_u * v:.4g}" for k, v in ref.items()
-            )
-            text = rf"Ziegler-Nichols $K_u$ = {ultimate_gain.k_u:.3g} × the model's gain"
-            h1.append(plt.Line2D([], [], ls="none"))
-            l1.append(text + (f"\n(absolute: {gains})" if gains else ""))
-        legend_outside(a1, h1 + h2, l1 + l2)
-        a1.set_title(rf"{resp.label}: broken loop at $U_0$ = {resp.U:g} m/s")
-        a3.plot(G.real, G.imag, color=col, lw=1.4)
-        a3.plot(G.real, -G.imag, color=col, lw=1.0, ls="--")
-        a3.plot([-1], [0], "+", color="k", ms=12, mew=2, label="critical point $-1$")
-        if np.isfinite(gm) and gm > 0:
-            a3.plot([-1.0 / gm], [0], "o", color=mark)
-        a3.axhline(0, color="0.6", lw=0.6)
-        a3.axvline(0, color="0.6", lw=0.6)
-        r = max(1.3, 1.5 / gm if np.isfinite(gm) and gm > 0 else 1.3)
-        a3.set_xlim(-r, r)
-        a3.set_ylim(-r, r)
-        a3.set_aspect("equal")
-        _arrows(a3, G.real, G.imag, col)
-        _arrows(a3, G.real, -G.imag, col, reverse=True)
-        a3.set_xlabel(r"$\mathrm{Re}\,G$ [-]")
-        a3.set_ylabel(r"$\mathrm{Im}\,G$ [-]")
-        n_cw = encirclements(G)
-        a3.set_title(
-            "Nyquist plot near $-1$ (arrows: $\\omega$ up)\n"
-            f"{n_cw} clockwise encirclement{'s' if n_cw != 1 else ''} of $-1$"
-        )
-        legend_outside(a3, side="below", ncol=2)
+        _bode_panels(a1, a2, resp, col, mark, ultimate_gain)
+        _nyquist_panel(a3, resp, col, mark)
     return axes

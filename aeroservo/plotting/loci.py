@@ -140,6 +140,61 @@ def _arrow(ax, z, i, color):
     )
 
 
+def _gain_marks(ax, loci, gains, gain_ticks):
+    """Grey diamonds where the branches pass the gains ``gain_ticks``."""
+    label = "gain $k$ = " + ", ".join(f"{t:g}" for t in gain_ticks) + " (grey diamonds)"
+    for g in gain_ticks:
+        i = int(np.argmin(np.abs(gains - g)))
+        if abs(gains[i] - g) < 0.03 * g:
+            ax.plot(loci[i].real, loci[i].imag, "D", color="0.35", ms=4, label=label)
+
+
+def _loop_zeros(ax, z0):
+    """The loop's zeros (``○``), those in the right half plane ringed purple."""
+    if not z0.size:
+        return
+    label = "loop zeros (branch ends, $k \\to \\infty$)"
+    ax.plot(z0.real, z0.imag, "o", mfc="none", color="k", ms=7, label=label)
+    rhp = z0[z0.real > 0]
+    if rhp.size:
+        ax.plot(
+            rhp.real,
+            rhp.imag,
+            "o",
+            mfc="none",
+            color=OKABE_ITO["reddish purple"],
+            ms=12,
+            mew=2,
+            label="zeros in the right half plane",
+        )
+
+
+def _gain_crossings(ax, crossings):
+    """Stars at the stability changes over the gain (both halves), labelled with ``k``."""
+    for c in crossings:
+        if not np.isfinite(c.eigenvalue):
+            continue
+        lam = c.eigenvalue * _HZ
+        ax.plot(
+            [lam.real, lam.real],
+            [lam.imag, -lam.imag],
+            "*",
+            color=OKABE_ITO["vermillion"],
+            ms=12,
+            mec="k",
+            mew=0.5,
+            label="stability change",
+        )
+        ax.annotate(
+            f"k = {c.k:.3g}",
+            (lam.real, abs(lam.imag)),
+            textcoords="offset points",
+            xytext=(6, 4),
+            fontsize="small",
+            color="k",
+        )
+
+
 def plot_root_locus(result, ax=None, xlim=None, ylim=None, upper_only=False, gain_ticks=(0.5, 2.0)):
     """Root locus over the gain multiplier ``k`` of a
     :class:`~aeroservo.analysis.loci.RootLocusResult`, in Hz.
@@ -165,77 +220,20 @@ def plot_root_locus(result, ax=None, xlim=None, ylim=None, upper_only=False, gai
     with rc_context():
         ax = _ax(ax)
         loci = np.asarray(result.data.loci) * _HZ
-        gains = np.asarray(result.data.gains)
         xl, yl = _limits(result.poles * _HZ, result.reference_poles * _HZ)
         col = OKABE_ITO["blue"]
         for j in range(loci.shape[1]):
             z = loci[:, j]
             ax.plot(z.real, z.imag, color=col, lw=1.2, label="root locus over the gain $k$")
             _arrow(ax, z, len(z) // 3, col)
-        for g in gain_ticks:
-            i = int(np.argmin(np.abs(gains - g)))
-            if abs(gains[i] - g) < 0.03 * g:
-                ax.plot(
-                    loci[i].real,
-                    loci[i].imag,
-                    "D",
-                    color="0.35",
-                    ms=4,
-                    label="gain $k$ = "
-                    + ", ".join(f"{t:g}" for t in gain_ticks)
-                    + " (grey diamonds)",
-                )
+        _gain_marks(ax, loci, np.asarray(result.data.gains), gain_ticks)
         p0 = np.asarray(result.data.poles) * _HZ
         ax.plot(p0.real, p0.imag, "x", color="k", ms=8, mew=1.5, label="open-loop poles ($k = 0$)")
-        z0 = np.asarray(result.data.zeros) * _HZ
-        if z0.size:
-            ax.plot(
-                z0.real,
-                z0.imag,
-                "o",
-                mfc="none",
-                color="k",
-                ms=7,
-                label="loop zeros (branch ends, $k \\to \\infty$)",
-            )
-            rhp = z0[z0.real > 0]
-            if rhp.size:
-                ax.plot(
-                    rhp.real,
-                    rhp.imag,
-                    "o",
-                    mfc="none",
-                    color=OKABE_ITO["reddish purple"],
-                    ms=12,
-                    mew=2,
-                    label="zeros in the right half plane",
-                )
+        _loop_zeros(ax, np.asarray(result.data.zeros) * _HZ)
         ref = result.reference_poles * _HZ
-        ax.plot(
-            ref.real, ref.imag, "o", color="k", ms=5, label="closed-loop poles at $k = 1$ (Table 1)"
-        )
-        for c in result.crossings:
-            if not np.isfinite(c.eigenvalue):
-                continue
-            lam = c.eigenvalue * _HZ
-            ax.plot(
-                [lam.real, lam.real],
-                [lam.imag, -lam.imag],
-                "*",
-                color=OKABE_ITO["vermillion"],
-                ms=12,
-                mec="k",
-                mew=0.5,
-                label="stability change",
-            )
-            ax.annotate(
-                f"k = {c.k:.3g}",
-                (lam.real, abs(lam.imag)),
-                textcoords="offset points",
-                xytext=(6, 4),
-                fontsize="small",
-                color="k",
-            )
+        label = "closed-loop poles at $k = 1$ (Table 1)"
+        ax.plot(ref.real, ref.imag, "o", color="k", ms=5, label=label)
+        _gain_crossings(ax, result.crossings)
         ax.axvline(0.0, color="k", lw=0.6)
         ax.set_xlim(xlim or xl)
         ax.set_ylim(ylim or ((0, yl[1]) if upper_only else yl))

@@ -358,6 +358,17 @@ def mark_clipped(ax, x, y, lo, hi, color="0.3"):
     return n
 
 
+#: The reference section's value of a swept parameter: a thin grey dotted vertical line.
+REFERENCE_VALUE = dict(color="0.45", lw=0.9, ls=(0, (2, 3)))
+
+
+def proxy(label, **kw):
+    """A legend entry: an empty ``Line2D`` with ``label`` and the line keywords ``kw``."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], label=label, **kw)
+
+
 def legend_outside(ax, handles=None, labels=None, side="right", **kw):
     """A legend beside ``ax`` (right of it, or below with ``side='below'``), never over data.
 

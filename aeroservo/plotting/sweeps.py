@@ -18,11 +18,13 @@ from .style import (
     BOUNDARY_STYLES,
     CONFIG_COLOURS,
     LABELS,
+    REFERENCE_VALUE,
     config_label,
     config_style,
     context_handles,
     legend_outside,
     mark_context,
+    proxy,
     rc_context,
 )
 
@@ -39,6 +41,9 @@ CONFIG_STYLES = {name: config_style(name) for name in CONFIG_COLOURS}
 
 _NEVER = dict(marker="x", ls="none", ms=6, mew=1.6)
 _SAMPLE = dict(marker="o", ms=2.4, mew=0)
+_DOTS = dict(ls="none", **_SAMPLE)
+_FURTHER = dict(lw=1.2, marker="_", ms=6)
+_MODE_CHANGE = dict(marker="D", ls="none", mec="w", ms=6, zorder=6)
 _SAMPLE_LABEL = "dots: the sampled values (lines join samples)"
 _NEVER_LABEL = "no stable speed at this value"
 _SWEEP_END = "stable to the end of the sweep"
@@ -237,34 +242,143 @@ _BREAK = dict(color="0.35", lw=0.8, ls=(0, (1, 1)), zorder=1)
 
 
 def _legend_handles(used, refs):
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     h = [Patch(color="0.55", alpha=0.55, label="stable speeds (fill in the panel's colour)")]
     for kind in ("flutter", "divergence", "singular"):
         if kind in used:
             st = dict(BOUNDARY_STYLES[kind], lw=2.4)
-            h.append(
-                Line2D(
-                    [], [], color="0.45", label=f"edge of the fill: {BOUNDARY_NAMES[kind]}", **st
-                )
-            )
+            h.append(proxy(f"edge of the fill: {BOUNDARY_NAMES[kind]}", color="0.45", **st))
     if "end" in used:
-        h.append(Line2D([], [], color="0.2", lw=0.8, ls=(0, (1, 2)), label=_SWEEP_END))
+        h.append(proxy(_SWEEP_END, color="0.2", lw=0.8, ls=(0, (1, 2))))
     if "never" in used:
-        h.append(Line2D([], [], color="0.2", label=_NEVER_LABEL, **_NEVER))
+        h.append(proxy(_NEVER_LABEL, color="0.2", **_NEVER))
     if "single" in used:
-        h.append(Line2D([], [], color="0.55", lw=4, label="bar: stable at one sampled value only"))
+        h.append(proxy("bar: stable at one sampled value only", color="0.55", lw=4))
     if "thin" in used:
-        h.append(
-            Line2D([], [], color="0.55", lw=5, alpha=0.55, label="thick line: a band under 2 m/s")
-        )
-    h.append(Line2D([], [], color="0.3", ls="none", label=_SAMPLE_LABEL, **_SAMPLE))
+        h.append(proxy("thick line: a band under 2 m/s", color="0.55", lw=5, alpha=0.55))
+    h.append(proxy(_SAMPLE_LABEL, color="0.3", **_DOTS))
     if "break" in used:
-        h.append(Line2D([], [], label="lag axis linear below 1 ms, logarithmic above", **_BREAK))
+        h.append(proxy("lag axis linear below 1 ms, logarithmic above", **_BREAK))
     h.extend(refs)
     h.extend(context_handles())
     return h
+
+
+def _reference_style(label, lw):
+    """A reference line of ``result.lines`` in its configuration's colour and style."""
+    key = "flap" if "flap" in label else "rigid"
+    return dict(color=CONFIG_COLOURS[key], lw=lw, ls=config_style(key)["ls"])
+
+
+def _panel_grid(fig, n, ncols):
+    """The figure and axes of ``n`` panels; the first spare panel (the legend's) is
+    returned as ``holder``, the others hidden."""
+    import matplotlib.pyplot as plt
+
+    ncols = ncols or min(n, 3)
+    nrows = int(np.ceil(n / ncols))
+    size = (3.9 * ncols + 0.4, 2.9 * nrows + (0.6 if nrows * ncols > n else 1.8))
+    if fig is None:
+        fig = plt.figure(figsize=size, layout="constrained")
+    else:
+        fig.set_size_inches(*size)
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, sharex=True, sharey=True, squeeze=False))
+    holder = None
+    for ax in axes.flat[n:]:
+        if holder is None:
+            holder = ax
+            ax.set_axis_off()
+        else:
+            ax.set_visible(False)
+    return fig, axes, holder
+
+
+def _panel_references(ax, result, ref_pts, ipar, sc, ytop, labelled):
+    """The undeflected flap's limit and the lines of ``result.lines`` in one panel
+    (annotated in the ``labelled`` one)."""
+    yr = None
+    if ref_pts:
+        xr = np.array([p.values[ipar] for p in ref_pts]) * sc
+        yr = np.array([p.upper_limit for p in ref_pts])
+        ax.plot(xr, yr, color=CONFIG_COLOURS["flap"], lw=1.0, zorder=5)
+        if labelled:
+            ax.annotate(
+                "undeflected flap",
+                (xr[-1], yr[-1]),
+                xytext=(-2, 3),
+                textcoords="offset points",
+                ha="right",
+                va="bottom",
+                fontsize="small",
+            )
+    for label, U in result.lines.items():
+        st = _reference_style(label, 1.0)
+        ax.axhline(U, zorder=5, **st)
+        if labelled:
+            # below its line where the undeflected flap's label sits just above it
+            below = yr is not None and abs(yr[-1] - U) < 0.1 * ytop
+            ax.annotate(
+                label,
+                (1.0, U),
+                xycoords=("axes fraction", "data"),
+                xytext=(-2, -3 if below else 3),
+                textcoords="offset points",
+                ha="right",
+                va="top" if below else "bottom",
+                fontsize="small",
+                color=st["color"],
+            )
+
+
+def _panel_frame(ax, result, cfg, colour, par, scale, x, ytop):
+    """Colour tab, title, reference value, context and limits of one panel; returns
+    whether the lag axis (with its break) was drawn."""
+    from matplotlib.lines import Line2D
+
+    tab = Line2D(
+        [0.0, 0.06], [1.035, 1.035], transform=ax.transAxes, color=colour, lw=6, clip_on=False
+    )
+    ax.add_line(tab)
+    ax.set_title(config_label(cfg, result.labels), loc="left", x=0.08)
+    ref = result.reference.get(par)
+    if ref is not None:
+        ax.axvline(ref * (1.0 if scale is None else float(scale)), zorder=1, **REFERENCE_VALUE)
+    mark_context(ax, "y", ytop)
+    ax.set_ylim(0, ytop)
+    lag = _lag_axis(ax, par, scale)
+    if not lag:
+        ax.set_xlim(x.min(), x.max())
+    ax.grid(alpha=0.3)
+    return lag
+
+
+def _reference_handles(result, par, sc, flap_limit):
+    """Legend entries of the reference lines (and of the undeflected flap's limit)."""
+    refs = []
+    if flap_limit:
+        refs.append(proxy("undeflected flap (its limit)", color=CONFIG_COLOURS["flap"], lw=1.0))
+    for label, U in result.lines.items():
+        refs.append(proxy(f"{label} ({U:.1f} m/s)", **_reference_style(label, 1.0)))
+    ref = result.reference.get(par)
+    if ref is not None:
+        refs.append(proxy(f"reference section ({_fmt_ref(par, ref, sc)})", **REFERENCE_VALUE))
+    return refs
+
+
+def _label_panels(axes, n, result, par, scale):
+    """Axis labels of the outer panels (and of those above the hidden ones)."""
+    nrows, ncols = axes.shape
+    for ax in axes[-1, :]:
+        if ax.get_visible():
+            ax.set_xlabel(axis_label(result, par, scale))
+    for ax in axes[:, 0]:
+        ax.set_ylabel(LABELS["U_limit"])
+    # panels hidden in the last row: label the visible ones above them
+    for i in range(n, nrows * ncols):
+        above = axes.flat[i - ncols]
+        above.xaxis.set_tick_params(labelbottom=True)
+        above.set_xlabel(axis_label(result, par, scale))
 
 
 def plot_stable_regions(
@@ -301,146 +415,32 @@ def plot_stable_regions(
     -------
     axes : ndarray of matplotlib axes
     """
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-
     with rc_context():
         par = parameter or result.parameters[0]
         ipar = result.parameters.index(par)
         all_cfgs = list(result.configurations)
         cfgs = list(configurations or [c for c in all_cfgs if c != reference_configuration])
         n = len(cfgs)
-        ncols = ncols or min(n, 3)
-        nrows = int(np.ceil(n / ncols))
-        size = (3.9 * ncols + 0.4, 2.9 * nrows + (0.6 if nrows * ncols > n else 1.8))
-        if fig is None:
-            fig = plt.figure(figsize=size, layout="constrained")
-        else:
-            fig.set_size_inches(*size)
-        axes = np.atleast_1d(fig.subplots(nrows, ncols, sharex=True, sharey=True, squeeze=False))
+        fig, axes, holder = _panel_grid(fig, n, ncols)
         sc = 1.0 if scale is None else float(scale)
-        U_min, U_max = result.U_range
+        U_min = result.U_range[0]
         ytop = _top(result, all_cfgs, ipar, result.lines.values())
         used = set()
-        refs = []
         ref_pts = (
             _points(result, reference_configuration, ipar)
             if reference_configuration in all_cfgs
             else []
         )
-        holder = None
-        for i, ax in enumerate(axes.flat):
-            if i >= n:
-                if holder is None:
-                    holder = ax
-                    ax.set_axis_off()
-                else:
-                    ax.set_visible(False)
-                continue
-            cfg = cfgs[i]
+        for i, (ax, cfg) in enumerate(zip(axes.flat, cfgs)):
             pts = _points(result, cfg, ipar)
             x = np.array([p.values[ipar] for p in pts]) * sc
             colour = config_style(cfg, i)["color"]
             _regions(ax, x, pts, colour, U_min, ytop, used)
-            if ref_pts:
-                xr = np.array([p.values[ipar] for p in ref_pts]) * sc
-                yr = np.array([p.upper_limit for p in ref_pts])
-                ax.plot(xr, yr, color=CONFIG_COLOURS["flap"], lw=1.0, zorder=5)
-                if i == 0:
-                    ax.annotate(
-                        "undeflected flap",
-                        (xr[-1], yr[-1]),
-                        xytext=(-2, 3),
-                        textcoords="offset points",
-                        ha="right",
-                        va="bottom",
-                        fontsize="small",
-                    )
-            for label, U in result.lines.items():
-                key = "flap" if "flap" in label else "rigid"
-                ax.axhline(
-                    U, color=CONFIG_COLOURS[key], lw=1.0, ls=config_style(key)["ls"], zorder=5
-                )
-                if i == 0:
-                    # below its line where the undeflected flap's label sits just above it
-                    below = bool(ref_pts) and abs(yr[-1] - U) < 0.1 * ytop
-                    ax.annotate(
-                        label,
-                        (1.0, U),
-                        xycoords=("axes fraction", "data"),
-                        xytext=(-2, -3 if below else 3),
-                        textcoords="offset points",
-                        ha="right",
-                        va="top" if below else "bottom",
-                        fontsize="small",
-                        color=CONFIG_COLOURS[key],
-                    )
-            ax.add_line(
-                Line2D(
-                    [0.0, 0.06],
-                    [1.035, 1.035],
-                    transform=ax.transAxes,
-                    color=colour,
-                    lw=6,
-                    clip_on=False,
-                )
-            )
-            ax.set_title(config_label(cfg, result.labels), loc="left", x=0.08)
-            ref = result.reference.get(par)
-            if ref is not None:
-                ax.axvline(ref * sc, color="0.45", lw=0.9, ls=(0, (2, 3)), zorder=1)
-            mark_context(ax, "y", ytop)
-            ax.set_ylim(0, ytop)
-            if _lag_axis(ax, par, scale):
+            _panel_references(ax, result, ref_pts, ipar, sc, ytop, labelled=i == 0)
+            if _panel_frame(ax, result, cfg, colour, par, scale, x, ytop):
                 used.add("break")
-            else:
-                ax.set_xlim(x.min(), x.max())
-            ax.grid(alpha=0.3)
-        if ref_pts:
-            refs.append(
-                Line2D(
-                    [],
-                    [],
-                    color=CONFIG_COLOURS["flap"],
-                    lw=1.0,
-                    label="undeflected flap (its limit)",
-                )
-            )
-        for label, U in result.lines.items():
-            key = "flap" if "flap" in label else "rigid"
-            refs.append(
-                Line2D(
-                    [],
-                    [],
-                    color=CONFIG_COLOURS[key],
-                    lw=1.0,
-                    ls=config_style(key)["ls"],
-                    label=f"{label} ({U:.1f} m/s)",
-                )
-            )
-        ref = result.reference.get(par)
-        if ref is not None:
-            refs.append(
-                Line2D(
-                    [],
-                    [],
-                    color="0.45",
-                    lw=0.9,
-                    ls=(0, (2, 3)),
-                    label=f"reference section ({_fmt_ref(par, ref, sc)})",
-                )
-            )
-        for ax in axes[-1, :]:
-            if ax.get_visible():
-                ax.set_xlabel(axis_label(result, par, scale))
-        for ax in axes[:, 0]:
-            ax.set_ylabel(LABELS["U_limit"])
-        # panels hidden in the last row: label the visible ones above them
-        for i in range(n, nrows * ncols):
-            above = axes.flat[i - ncols]
-            above.xaxis.set_tick_params(labelbottom=True)
-            above.set_xlabel(axis_label(result, par, scale))
-        handles = _legend_handles(used, refs)
+        _label_panels(axes, n, result, par, scale)
+        handles = _legend_handles(used, _reference_handles(result, par, sc, bool(ref_pts)))
         if holder is not None:  # the empty panel holds the legend
             holder.legend(handles=handles, loc="center", frameon=False, fontsize="small")
         else:
@@ -475,6 +475,131 @@ def _mode_changes(pts):
         if modes[j] and modes[j - 1] and modes[j] != modes[j - 1]:
             out.append((j, modes[j - 1], modes[j]))
     return out
+
+
+def _combos(result, cfg, ipar):
+    """The values of the other parameters at which ``cfg`` was swept, sorted."""
+    pts = [p for p in result.points if p.configuration == cfg]
+    return sorted({tuple(v for i, v in enumerate(p.values) if i != ipar) for p in pts})
+
+
+def _draw_limit(ax, x, pts, st, label, U_end, bands, marked):
+    """The lowest stable interval's ends (lines; the band between shaded), further
+    intervals (bars) and values with no stable speed (``×``); returns the upper ends."""
+    hi = np.array([p.upper_limit for p in pts])
+    lo = np.array([p.lower_limit for p in pts])
+    top = np.array([bool(p.stable_intervals) and p.stable_intervals[0].upper is None for p in pts])
+    hi = np.where(top, U_end, hi)
+    ax.plot(x, hi, label=label, lw=1.8, **st, **_SAMPLE)
+    if np.isfinite(lo).any():
+        ax.plot(x, lo, lw=1.0, **st, **_SAMPLE)
+        marked.add("lower")
+        if bands:
+            ok = np.isfinite(lo) & np.isfinite(hi)
+            ax.fill_between(x, lo, hi, where=ok, color=st["color"], alpha=0.15, lw=0)
+    if bands:
+        for p, xv in zip(pts, x):
+            for iv in p.stable_intervals[1:]:
+                ax.plot([xv, xv], [iv.lo, iv.hi], color=st["color"], **_FURTHER)
+                marked.add("second")
+    never = np.array([not p.stable_intervals for p in pts])
+    if never.any():
+        ax.plot(x[never], np.zeros(never.sum()), color=st["color"], clip_on=False, **_NEVER)
+        marked.add("never")
+    return hi
+
+
+def _draw_mode_changes(ax, x, hi, pts, colour, annotate, marked):
+    """``◆`` between the samples where the flutter crossing's mode changes."""
+    for j, before, after in _mode_changes(pts):
+        xm = 0.5 * (x[j - 1] + x[j])
+        ym = 0.5 * (hi[j - 1] + hi[j])
+        ax.plot([xm], [ym], color=colour, **_MODE_CHANGE)
+        marked.add("mode")
+        if annotate:
+            ax.annotate(
+                f"{before} mode → {after} mode",
+                (xm, ym),
+                xytext=(12, 14),
+                textcoords="offset points",
+                fontsize="small",
+                arrowprops=dict(arrowstyle="-", color="0.4", lw=0.7),
+            )
+
+
+def _draw_configuration(ax, result, cfg, style, ipar, sc, quantity, bands, mode_changes, first):
+    """Every curve of one configuration (one per value of the other parameters)."""
+    others = [p for p in result.parameters if p != result.parameters[ipar]]
+    marked = set()
+    for n_c, combo in enumerate(_combos(result, cfg, ipar)):
+        pts = _points(result, cfg, ipar, combo)
+        x = np.array([p.values[ipar] for p in pts]) * sc
+        label = config_label(cfg, result.labels)
+        if others:
+            label += " (" + ", ".join(f"{o} = {v:g}" for o, v in zip(others, combo)) + ")"
+        st = dict(style)
+        if n_c:
+            st["alpha"] = max(0.3, 1.0 - 0.2 * n_c)
+        if quantity != "limit":
+            y = np.array([getattr(p.first(quantity), "U", np.nan) for p in pts], float)
+            ax.plot(x, y, label=label, lw=1.8, **st)
+            continue
+        hi = _draw_limit(ax, x, pts, st, label, result.U_range[1], bands, marked)
+        if mode_changes:
+            _draw_mode_changes(ax, x, hi, pts, st["color"], first, marked)
+    return marked
+
+
+def _sweep_references(ax, result, par, sc):
+    """The lines of ``result.lines`` and the reference section's value, labelled."""
+    for label, U in result.lines.items():
+        ax.axhline(U, label=f"{label} ({U:.1f} m/s)", **_reference_style(label, 1.2))
+    ref = result.reference.get(par)
+    if ref is not None:
+        label = f"reference section ({_fmt_ref(par, ref, sc)})"
+        ax.axvline(ref * sc, label=label, **REFERENCE_VALUE)
+
+
+def _marked_handles(marked):
+    """Legend entries of the marks :func:`_draw_limit` and :func:`_draw_mode_changes` drew."""
+    h = []
+    if "lower" in marked:
+        text = "lower end of a stable interval (thin), band between shaded"
+        h.append(proxy(text, color="0.3", lw=1.0))
+    if "second" in marked:
+        text = "a further stable interval (one bar per sampled value)"
+        h.append(proxy(text, color="0.3", **_FURTHER))
+    if "never" in marked:
+        h.append(proxy(_NEVER_LABEL, color="0.3", **_NEVER))
+    if "mode" in marked:
+        h.append(proxy("the flutter mode changes", color="0.3", **_MODE_CHANGE))
+    return h
+
+
+def _sweep_legend(ax, marked, quantity):
+    """The legend of :func:`plot_sweep`, below the axes."""
+    h, _ = ax.get_legend_handles_labels()
+    h = h + _marked_handles(marked) + [proxy(_SAMPLE_LABEL, color="0.3", **_DOTS)]
+    if quantity == "limit":
+        h += context_handles()
+    legend_outside(ax, handles=h, side="below", ncol=2)
+
+
+def _checked_parameter(result, parameter, quantity):
+    """The x-axis parameter of :func:`plot_sweep`, its arguments checked."""
+    if quantity not in _QUANTITY_NAMES:
+        raise ValueError(f"quantity={quantity!r}: choose 'limit', 'divergence' or 'flutter'")
+    par = parameter or result.parameters[0]
+    if par not in result.parameters:
+        raise ValueError(f"parameter {par!r} not in the sweep {result.parameters}")
+    return par
+
+
+_QUANTITY_NAMES = {
+    "limit": "stability limit",
+    "divergence": "divergence speed",
+    "flutter": "flutter onset",
+}
 
 
 def plot_sweep(
@@ -531,165 +656,152 @@ def plot_sweep(
     ax (or, with ``panels``, the array of axes)
     """
     import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
 
-    if quantity not in ("limit", "divergence", "flutter"):
-        raise ValueError(f"quantity={quantity!r}: choose 'limit', 'divergence' or 'flutter'")
-    par = parameter or result.parameters[0]
-    if par not in result.parameters:
-        raise ValueError(f"parameter {par!r} not in the sweep {result.parameters}")
+    par = _checked_parameter(result, parameter, quantity)
     if panels:
         return plot_stable_regions(result, configurations, par, scale, title=title, fig=fig)
     with rc_context():
         if ax is None:
             _, ax = plt.subplots(figsize=(7.5, 4.8), layout="constrained")
         ipar = result.parameters.index(par)
-        others = [p for p in result.parameters if p != par]
         cfgs = list(configurations or result.configurations)
         sc = 1.0 if scale is None else float(scale)
-        extra = []
         marked = set()
         for n_cfg, cfg in enumerate(cfgs):
             style = config_style(cfg, n_cfg)
             style.update((styles or {}).get(cfg, {}))
-            pts_all = [p for p in result.points if p.configuration == cfg]
-            combos = sorted(
-                {tuple(v for i, v in enumerate(p.values) if i != ipar) for p in pts_all}
-            )
-            for n_c, combo in enumerate(combos):
-                pts = _points(result, cfg, ipar, combo)
-                x = np.array([p.values[ipar] for p in pts]) * sc
-                label = config_label(cfg, result.labels)
-                if others:
-                    label += " (" + ", ".join(f"{o} = {v:g}" for o, v in zip(others, combo)) + ")"
-                st = dict(style)
-                if n_c:
-                    st["alpha"] = max(0.3, 1.0 - 0.2 * n_c)
-                if quantity != "limit":
-                    y = np.array([getattr(p.first(quantity), "U", np.nan) for p in pts], float)
-                    ax.plot(x, y, label=label, lw=1.8, **st)
-                    continue
-                hi = np.array([p.upper_limit for p in pts])
-                lo = np.array([p.lower_limit for p in pts])
-                top = np.array(
-                    [bool(p.stable_intervals) and p.stable_intervals[0].upper is None for p in pts]
-                )
-                hi = np.where(top, result.U_range[1], hi)
-                ax.plot(x, hi, label=label, lw=1.8, **st, **_SAMPLE)
-                if np.isfinite(lo).any():
-                    ax.plot(x, lo, lw=1.0, **st, **_SAMPLE)
-                    marked.add("lower")
-                    if bands:
-                        ok = np.isfinite(lo) & np.isfinite(hi)
-                        ax.fill_between(x, lo, hi, where=ok, color=st["color"], alpha=0.15, lw=0)
-                if bands:
-                    for p, xv in zip(pts, x):
-                        for iv in p.stable_intervals[1:]:
-                            ax.plot(
-                                [xv, xv],
-                                [iv.lo, iv.hi],
-                                color=st["color"],
-                                lw=1.2,
-                                marker="_",
-                                ms=6,
-                            )
-                            marked.add("second")
-                never = np.array([not p.stable_intervals for p in pts])
-                if never.any():
-                    ax.plot(
-                        x[never], np.zeros(never.sum()), color=st["color"], clip_on=False, **_NEVER
-                    )
-                    marked.add("never")
-                if mode_changes:
-                    for j, before, after in _mode_changes(pts):
-                        xm = 0.5 * (x[j - 1] + x[j])
-                        ym = 0.5 * (hi[j - 1] + hi[j])
-                        ax.plot([xm], [ym], "D", color=st["color"], mec="w", ms=6, zorder=6)
-                        marked.add("mode")
-                        if cfg == cfgs[0]:
-                            ax.annotate(
-                                f"{before} mode → {after} mode",
-                                (xm, ym),
-                                xytext=(12, 14),
-                                textcoords="offset points",
-                                fontsize="small",
-                                arrowprops=dict(arrowstyle="-", color="0.4", lw=0.7),
-                            )
-        for label, U in result.lines.items():
-            key = "flap" if "flap" in label else "rigid"
-            ax.axhline(
-                U,
-                color=CONFIG_COLOURS[key],
-                lw=1.2,
-                ls=config_style(key)["ls"],
-                label=f"{label} ({U:.1f} m/s)",
-            )
-        ref = result.reference.get(par)
-        if ref is not None:
-            ax.axvline(
-                ref * sc,
-                color="0.45",
-                lw=0.9,
-                ls=(0, (2, 3)),
-                label=f"reference section ({_fmt_ref(par, ref, sc)})",
-            )
-        if "lower" in marked:
-            extra.append(
-                Line2D(
-                    [],
-                    [],
-                    color="0.3",
-                    lw=1.0,
-                    label="lower end of a stable interval (thin), band between shaded",
-                )
-            )
-        if "second" in marked:
-            extra.append(
-                Line2D(
-                    [],
-                    [],
-                    color="0.3",
-                    lw=1.2,
-                    marker="_",
-                    ms=6,
-                    label="a further stable interval (one bar per sampled value)",
-                )
-            )
-        if "never" in marked:
-            extra.append(Line2D([], [], color="0.3", label=_NEVER_LABEL, **_NEVER))
-        if "mode" in marked:
-            extra.append(
-                Line2D(
-                    [],
-                    [],
-                    color="0.3",
-                    marker="D",
-                    ls="none",
-                    mec="w",
-                    ms=6,
-                    label="the flutter mode changes",
-                )
-            )
+            args = (ipar, sc, quantity, bands, mode_changes, cfg == cfgs[0])
+            marked |= _draw_configuration(ax, result, cfg, style, *args)
+        _sweep_references(ax, result, par, sc)
         _lag_axis(ax, par, scale)
         ax.set_xlabel(axis_label(result, par, scale))
-        what = {
-            "limit": "stability limit",
-            "divergence": "divergence speed",
-            "flutter": "flutter onset",
-        }[quantity]
-        ax.set_ylabel(rf"{what} $U_0$ [m/s]")
+        ax.set_ylabel(rf"{_QUANTITY_NAMES[quantity]} $U_0$ [m/s]")
         ax.set_ylim(0, _top(result, cfgs, ipar, result.lines.values()))
         ax.set_title(title if title is not None else result.title)
         if quantity == "limit":
             mark_context(ax, "y")
         if legend:
-            h, _ = ax.get_legend_handles_labels()
-            h = h + extra + [Line2D([], [], color="0.3", ls="none", label=_SAMPLE_LABEL, **_SAMPLE)]
-            if quantity == "limit":
-                h += context_handles()
-            legend_outside(ax, handles=h, side="below", ncol=2)
+            _sweep_legend(ax, marked, quantity)
         ax.grid(alpha=0.3)
     return ax
+
+
+_REVERSAL = dict(color="0.2", ls=(0, (1, 1.5)), lw=1.4)
+_RIGID_DIVERGENCE = dict(color="0.2", ls=(0, (6, 2, 1, 2)), lw=1.2)
+_DIVERGENCE_MARK = dict(marker="D", mec="k", ls="none", ms=8)
+
+
+def _divergence_curves(ax, result):
+    """The first ``det A = 0`` speed of every configuration against ``ω_fl/ω_α``."""
+    sw = result.sweep
+    for cfg in sw.configurations:
+        st = config_style(cfg)
+        lw = 1.8
+        if cfg == "aoa_le":  # coincides with aoa_34: drawn wide underneath
+            lw, st["alpha"] = 5.0, 0.6
+        if cfg == "aoa_34":
+            st["ls"] = (0, (4, 2))
+        ax.plot(
+            sw.values(cfg), result.divergence(cfg), lw=lw, label=config_label(cfg, sw.labels), **st
+        )
+    if "aoa_le" in sw.configurations and "aoa_34" in sw.configurations:
+        x = sw.values("aoa_34")
+        y = result.divergence("aoa_34")
+        j = int(np.argmin(np.abs(x - 3.0)))
+        ax.annotate(
+            "both AoA sensors: the same divergence",
+            (x[j], y[j]),
+            xytext=(20, 30),
+            textcoords="offset points",
+            fontsize="small",
+            arrowprops=dict(arrowstyle="->", color="0.3", lw=0.8),
+        )
+
+
+def _divergence_panel(ax, result):
+    """The left panel (:func:`_divergence_curves` and the closed-form speeds); returns
+    the speed axis' top, shared with the right panel."""
+    rev, sdiv = result.reversal, result.static_divergence
+    _divergence_curves(ax, result)
+    ax.axhline(rev, **_REVERSAL)
+    ax.axhline(sdiv, **_RIGID_DIVERGENCE)
+    for text, U, dy in (
+        (f"control reversal {rev:.1f} m/s", rev, -12),
+        (f"static divergence, rigid section {sdiv:.1f} m/s", sdiv, 4),
+    ):
+        ax.annotate(
+            text,
+            (1.0, U),
+            xycoords=("axes fraction", "data"),
+            xytext=(-4, dy),
+            textcoords="offset points",
+            ha="right",
+            fontsize="small",
+        )
+    ax.axvline(result.omega_ratio, **REFERENCE_VALUE)
+    ax.set_xlabel(LABELS["omega_ratio"])
+    ax.set_ylabel(r"divergence speed ($\det A = 0$) $U_0$ [m/s]")
+    cfgs = result.sweep.configurations
+    highest = max(sdiv, np.nanmax([np.nanmax(result.divergence(c)) for c in cfgs]))
+    top = 20.0 * np.ceil(1.1 * highest / 20.0)
+    ax.set_ylim(0, top)
+    ax.legend(loc="lower left", ncol=2)
+    ax.set_title("Divergence speed against the flap stiffness")
+    return top
+
+
+def _stable_bars(bx, result, top):
+    """The right panel's floating bars (narrow ones labelled) and divergence marks."""
+    sw = result.sweep
+    rows = result.rows()
+    for i, r in enumerate(rows):
+        cfg = r["configuration"]
+        colour = config_style(cfg)["color"]
+        p = sw.point(cfg, omega_ratio=result.omega_ratio)
+        spans = []
+        for iv in p.stable_intervals:
+            lo = iv.lo if iv.lower is not None else 0.0
+            hi = iv.hi if iv.upper is not None else sw.U_range[1]
+            spans.append((lo, hi - lo))
+        bx.broken_barh(spans, (i - 0.3, 0.6), color=colour, alpha=0.85)
+        for lo, w in spans:
+            if w < 0.02 * top:  # a narrow interval: label it so it is not missed
+                bx.annotate(
+                    f"{lo:.1f}-{lo + w:.1f}",
+                    (lo + w, i),
+                    xytext=(4, 0),
+                    textcoords="offset points",
+                    va="center",
+                    fontsize="small",
+                )
+        if np.isfinite(r["det_A_zero"]):
+            bx.plot([r["det_A_zero"]], [i], color=colour, zorder=5, **_DIVERGENCE_MARK)
+    return [config_label(r["configuration"], sw.labels) for r in rows]
+
+
+def _stable_bars_panel(bx, result, top):
+    """The right panel: :func:`_stable_bars`, the closed-form speeds and the legend."""
+    from matplotlib.patches import Patch
+
+    rev, sdiv = result.reversal, result.static_divergence
+    names = _stable_bars(bx, result, top)
+    bx.axvline(rev, **_REVERSAL)
+    bx.axvline(sdiv, **_RIGID_DIVERGENCE)
+    bx.set_yticks(np.arange(len(names)), names)
+    bx.set_ylim(len(names) - 0.5, -0.5)
+    bx.set_xlim(0, top)
+    bx.set_xlabel(LABELS["U0"])
+    bx.set_title(rf"Stable speeds at $\omega_{{fl}}/\omega_\alpha$ = {result.omega_ratio:g}")
+    bx.grid(axis="y", alpha=0)
+    handles = [
+        Patch(color="0.5", alpha=0.85, label="stable speed interval"),
+        proxy(r"divergence ($\det A = 0$)", color="0.5", **_DIVERGENCE_MARK),
+        proxy(f"control reversal ({rev:.1f} m/s)", **_REVERSAL),
+        proxy(f"static divergence, rigid ({sdiv:.1f} m/s)", **_RIGID_DIVERGENCE),
+    ]
+    bx.legend(
+        handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False
+    )
 
 
 def plot_divergence_reversal(result, axes=None, fig=None):
@@ -712,10 +824,7 @@ def plot_divergence_reversal(result, axes=None, fig=None):
     axes : ndarray of two matplotlib axes
     """
     import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
 
-    sw = result.sweep
     with rc_context():
         if axes is None:
             if fig is None:
@@ -723,115 +832,6 @@ def plot_divergence_reversal(result, axes=None, fig=None):
             fig.set_size_inches(13.0, 5.4)
             axes = fig.subplots(1, 2, gridspec_kw=dict(width_ratios=(1.25, 1)))
         ax, bx = axes
-        rev, sdiv = result.reversal, result.static_divergence
-        rev_style = dict(color="0.2", ls=(0, (1, 1.5)), lw=1.4)
-        sdiv_style = dict(color="0.2", ls=(0, (6, 2, 1, 2)), lw=1.2)
-        for cfg in sw.configurations:
-            st = config_style(cfg)
-            lw = 1.8
-            if cfg == "aoa_le":  # coincides with aoa_34: drawn wide underneath
-                lw, st["alpha"] = 5.0, 0.6
-            if cfg == "aoa_34":
-                st["ls"] = (0, (4, 2))
-            ax.plot(
-                sw.values(cfg),
-                result.divergence(cfg),
-                lw=lw,
-                label=config_label(cfg, sw.labels),
-                **st,
-            )
-        if "aoa_le" in sw.configurations and "aoa_34" in sw.configurations:
-            x = sw.values("aoa_34")
-            y = result.divergence("aoa_34")
-            j = int(np.argmin(np.abs(x - 3.0)))
-            ax.annotate(
-                "both AoA sensors: the same divergence",
-                (x[j], y[j]),
-                xytext=(20, 30),
-                textcoords="offset points",
-                fontsize="small",
-                arrowprops=dict(arrowstyle="->", color="0.3", lw=0.8),
-            )
-        ax.axhline(rev, **rev_style)
-        ax.axhline(sdiv, **sdiv_style)
-        ax.annotate(
-            f"control reversal {rev:.1f} m/s",
-            (1.0, rev),
-            xycoords=("axes fraction", "data"),
-            xytext=(-4, -12),
-            textcoords="offset points",
-            ha="right",
-            fontsize="small",
-        )
-        ax.annotate(
-            f"static divergence, rigid section {sdiv:.1f} m/s",
-            (1.0, sdiv),
-            xycoords=("axes fraction", "data"),
-            xytext=(-4, 4),
-            textcoords="offset points",
-            ha="right",
-            fontsize="small",
-        )
-        ax.axvline(result.omega_ratio, color="0.45", lw=0.9, ls=(0, (2, 3)))
-        ax.set_xlabel(LABELS["omega_ratio"])
-        ax.set_ylabel(r"divergence speed ($\det A = 0$) $U_0$ [m/s]")
-        top = 20.0 * np.ceil(
-            1.1
-            * max(sdiv, np.nanmax([np.nanmax(result.divergence(c)) for c in sw.configurations]))
-            / 20.0
-        )
-        ax.set_ylim(0, top)
-        ax.legend(loc="lower left", ncol=2)
-        ax.set_title("Divergence speed against the flap stiffness")
-        rows = result.rows()
-        for i, r in enumerate(rows):
-            cfg = r["configuration"]
-            colour = config_style(cfg)["color"]
-            p = sw.point(cfg, omega_ratio=result.omega_ratio)
-            spans = []
-            for iv in p.stable_intervals:
-                lo = iv.lo if iv.lower is not None else 0.0
-                hi = iv.hi if iv.upper is not None else sw.U_range[1]
-                spans.append((lo, hi - lo))
-            bx.broken_barh(spans, (i - 0.3, 0.6), color=colour, alpha=0.85)
-            for lo, w in spans:
-                if w < 0.02 * top:  # a narrow interval: label it so it is not missed
-                    bx.annotate(
-                        f"{lo:.1f}-{lo + w:.1f}",
-                        (lo + w, i),
-                        xytext=(4, 0),
-                        textcoords="offset points",
-                        va="center",
-                        fontsize="small",
-                    )
-            if np.isfinite(r["det_A_zero"]):
-                bx.plot([r["det_A_zero"]], [i], "D", color=colour, mec="k", ms=8, zorder=5)
-        bx.axvline(rev, **rev_style)
-        bx.axvline(sdiv, **sdiv_style)
-        bx.set_yticks(
-            np.arange(len(rows)), [config_label(r["configuration"], sw.labels) for r in rows]
-        )
-        bx.set_ylim(len(rows) - 0.5, -0.5)
-        bx.set_xlim(0, top)
-        bx.set_xlabel(LABELS["U0"])
-        bx.set_title(rf"Stable speeds at $\omega_{{fl}}/\omega_\alpha$ = {result.omega_ratio:g}")
-        bx.grid(axis="y", alpha=0)
-        handles = [
-            Patch(color="0.5", alpha=0.85, label="stable speed interval"),
-            Line2D(
-                [],
-                [],
-                marker="D",
-                color="0.5",
-                mec="k",
-                ls="none",
-                ms=8,
-                label=r"divergence ($\det A = 0$)",
-            ),
-            Line2D([], [], label=f"control reversal ({rev:.1f} m/s)", **rev_style),
-            Line2D([], [], label=f"static divergence, rigid ({sdiv:.1f} m/s)", **sdiv_style),
-        ]
-        bx.legend(
-            handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False
-        )
+        top = _divergence_panel(ax, result)
+        _stable_bars_panel(bx, result, top)
     return np.asarray(axes)

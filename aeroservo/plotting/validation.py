@@ -70,6 +70,61 @@ def branches(values, points, rel=0.12):
     return [(np.array(a), np.array(b)) for a, b in done]
 
 
+def _state_space_curves(ax, c, col, first):
+    """The state-space onsets of one curve (lines broken between boundaries, ``.`` at each
+    computed ratio) and its other boundaries (``+``)."""
+    ind = c.points[0].indicial
+    v = [x for x, p in zip(c.values, c.points) if p.ss_onset is not None]
+    u = [p.ss_onset for p in c.points if p.ss_onset is not None]
+    short = c.label.split(", ", 1)[1] if ", " in c.label else c.label
+    for k, (bx, by) in enumerate(branches(v, [[y] for y in u])):
+        label = readable(f"{short} (state space)") if k == 0 else None
+        ax.plot(bx, by, _LS.get(ind, "-"), color=col, lw=1.2, marker=".", ms=4, label=label)
+    vo = [x for x, p in zip(c.values, c.points) for q in p.ss if q[0] != p.ss_onset]
+    uo = [q[0] for p in c.points for q in p.ss if q[0] != p.ss_onset]
+    if vo:
+        label = "other boundaries (state space)" if first else None
+        ax.plot(vo, uo, "+", color=col, ms=7, label=label)
+
+
+def _theodorsen_curves(ax, c, col, first, exact):
+    """Theodorsen's method with the same lags (``○``), with exact ``C(k)`` (black lines
+    through dots, one a boundary) and the published values (``×``) of one curve."""
+    vl = [x for x, p in zip(c.values, c.points) for _ in p.lag]
+    ul = [q[0] for p in c.points for q in p.lag]
+    label = "Theodorsen, same lags" if first else None
+    ax.plot(vl, ul, "o", mfc="none", color=col, ms=5, label=label)
+    if exact:
+        ue = [[q[0] for q in p.exact] for p in c.points]
+        for k, (bx, by) in enumerate(branches(c.values, ue)):
+            label = "Theodorsen-Garrick, exact C(k)" if first and k == 0 else None
+            ax.plot(bx, by, "-", color="k", lw=0.7, marker=".", ms=4, zorder=4, label=label)
+    vp = [x for x, p in zip(c.values, c.points) if p.published is not None]
+    up = [p.published for p in c.points if p.published is not None]
+    if vp:
+        ax.plot(vp, up, "x", color="k", ms=7, label="published (NACA 685)")
+
+
+def _cross_validation_legend(ax):
+    """The legend below the axes, one neutral entry for the marks of every parameter set."""
+    from matplotlib.lines import Line2D
+
+    handles, labels = ax.get_legend_handles_labels()
+    uniq = dict(zip(labels, handles))
+    for lab, mk in (("other boundaries (state space)", "+"), ("Theodorsen, same lags", "o")):
+        if lab in uniq:  # one entry for every parameter set: a neutral colour
+            uniq[lab] = Line2D([], [], ls="none", marker=mk, mfc="none", color="0.35", ms=6)
+    ax.legend(
+        uniq.values(),
+        uniq.keys(),
+        fontsize="small",
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.16),
+        ncol=2,
+        frameon=False,
+    )
+
+
 def plot_cross_validation(curves, ax=None, exact=True, colour=None):
     """Flutter boundaries against the frequency ratio: state space (lines) and Theodorsen.
 
@@ -91,61 +146,8 @@ def plot_cross_validation(curves, ax=None, exact=True, colour=None):
     ax = _axes(ax)
     for i, c in enumerate(curves):
         col = colour or _SET_COLOURS[i % len(_SET_COLOURS)]
-        ind = c.points[0].indicial
-        v = [x for x, p in zip(c.values, c.points) if p.ss_onset is not None]
-        u = [p.ss_onset for p in c.points if p.ss_onset is not None]
-        short = c.label.split(", ", 1)[1] if ", " in c.label else c.label
-        for k, (bx, by) in enumerate(branches(v, [[y] for y in u])):
-            ax.plot(
-                bx,
-                by,
-                _LS.get(ind, "-"),
-                color=col,
-                lw=1.2,
-                marker=".",
-                ms=4,
-                label=readable(f"{short} (state space)") if k == 0 else None,
-            )
-        vo = [x for x, p in zip(c.values, c.points) for q in p.ss if q[0] != p.ss_onset]
-        uo = [q[0] for p in c.points for q in p.ss if q[0] != p.ss_onset]
-        if vo:
-            ax.plot(
-                vo,
-                uo,
-                "+",
-                color=col,
-                ms=7,
-                label="other boundaries (state space)" if i == 0 else None,
-            )
-        vl = [x for x, p in zip(c.values, c.points) for _ in p.lag]
-        ul = [q[0] for p in c.points for q in p.lag]
-        ax.plot(
-            vl,
-            ul,
-            "o",
-            mfc="none",
-            color=col,
-            ms=5,
-            label="Theodorsen, same lags" if i == 0 else None,
-        )
-        if exact:
-            ue = [[q[0] for q in p.exact] for p in c.points]
-            for k, (bx, by) in enumerate(branches(c.values, ue)):
-                ax.plot(
-                    bx,
-                    by,
-                    "-",
-                    color="k",
-                    lw=0.7,
-                    marker=".",
-                    ms=4,
-                    zorder=4,
-                    label="Theodorsen-Garrick, exact C(k)" if i == 0 and k == 0 else None,
-                )
-        vp = [x for x, p in zip(c.values, c.points) if p.published is not None]
-        up = [p.published for p in c.points if p.published is not None]
-        if vp:
-            ax.plot(vp, up, "x", color="k", ms=7, label="published (NACA 685)")
+        _state_space_curves(ax, c, col, first=i == 0)
+        _theodorsen_curves(ax, c, col, i == 0, exact)
     sym = (
         r"heave-to-pitch frequency ratio $\omega_h/\omega_\alpha$ [-]"
         if curves[0].parameter == "omega_h_ratio"
@@ -154,22 +156,7 @@ def plot_cross_validation(curves, ax=None, exact=True, colour=None):
     ax.set_xlabel(sym)
     ax.set_ylabel(r"flutter speed $U/(b\omega_\alpha)$ [-]")
     ax.grid(alpha=0.3)
-    from matplotlib.lines import Line2D
-
-    handles, labels = ax.get_legend_handles_labels()
-    uniq = dict(zip(labels, handles))
-    for lab, mk in (("other boundaries (state space)", "+"), ("Theodorsen, same lags", "o")):
-        if lab in uniq:  # one entry for every parameter set: a neutral colour
-            uniq[lab] = Line2D([], [], ls="none", marker=mk, mfc="none", color="0.35", ms=6)
-    ax.legend(
-        uniq.values(),
-        uniq.keys(),
-        fontsize="small",
-        loc="upper center",
-        bbox_to_anchor=(0.5, -0.16),
-        ncol=2,
-        frameon=False,
-    )
+    _cross_validation_legend(ax)
     return ax
 
 
