@@ -170,6 +170,26 @@ def _refined(run, values, rounds=REFINE):
     return replace(res, points=points)
 
 
+def _ratio_study(models, labels, title, ratios, refine, kw):
+    """A sweep of ``models`` over ``ω_fl/ω_α`` (reference 5), refined where the stable
+    intervals change between ratios, the rigid airfoil's flutter speed as a line."""
+    rigid = rigid_flutter_speed(kw["U_range"], kw.get("n", 100), kw.get("xtol", 1e-4))
+    return _refined(
+        lambda v: sweep(
+            models,
+            {"omega_ratio": v},
+            reference={"omega_ratio": 5.0},
+            lines={"rigid airfoil": rigid},
+            labels=labels,
+            title=title,
+            units={"omega_ratio": _RATIO_LABEL},
+            **kw,
+        ),
+        ratios,
+        _rounds(refine, ratios, RATIOS),
+    )
+
+
 def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), refine=None, **kw):
     """Study 1: undeflected elastic flap against ``ω_fl/ω_α`` (paper Fig. 5).
 
@@ -197,21 +217,8 @@ def flap_stiffness(ratios=RATIOS, variants=tuple(VARIANTS), refine=None, **kw):
             raise ValueError(f"variant {v!r} unknown; choose from {', '.join(VARIANTS)}")
     kw = _kw(kw)
     models = {v: _builder("flap", **VARIANTS[v]) for v in variants}
-    rigid = rigid_flutter_speed(kw["U_range"], kw.get("n", 100), kw.get("xtol", 1e-4))
-    return _refined(
-        lambda v: sweep(
-            models,
-            {"omega_ratio": v},
-            reference={"omega_ratio": 5.0},
-            lines={"rigid airfoil": rigid},
-            labels=VARIANT_LABELS,
-            title="Paper Fig. 5: undeflected elastic flap, stability limit and model variants",
-            units={"omega_ratio": _RATIO_LABEL},
-            **kw,
-        ),
-        ratios,
-        _rounds(refine, ratios, RATIOS),
-    )
+    title = "Paper Fig. 5: undeflected elastic flap, stability limit and model variants"
+    return _ratio_study(models, VARIANT_LABELS, title, ratios, refine, kw)
 
 
 def controllers(
@@ -241,24 +248,11 @@ def controllers(
             )
     kw = _kw(kw)
     models = {c: _builder(c, gain_scale=gain_scale) for c in configurations}
-    rigid = rigid_flutter_speed(kw["U_range"], kw.get("n", 100), kw.get("xtol", 1e-4))
     title = "Paper Fig. 6: stable speeds of the controlled flap, no control lag"
     if gain_scale != 1.0:
         title += f", gains × {gain_scale:g}"
-    return _refined(
-        lambda v: sweep(
-            models,
-            {"omega_ratio": v},
-            reference={"omega_ratio": 5.0},
-            lines={"rigid airfoil": rigid},
-            labels={c: LABELS[c] for c in configurations},
-            title=title,
-            units={"omega_ratio": _RATIO_LABEL},
-            **kw,
-        ),
-        ratios,
-        _rounds(refine, ratios, RATIOS),
-    )
+    labels = {c: LABELS[c] for c in configurations}
+    return _ratio_study(models, labels, title, ratios, refine, kw)
 
 
 def control_lag(t_halves=T_HALVES, configurations=CONTROLLERS, omega_ratio=5.0, refine=None, **kw):

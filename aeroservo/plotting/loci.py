@@ -41,16 +41,6 @@ def _ax(ax, figsize=(6.5, 5)):
     return ax
 
 
-def _legend(ax, **kw):
-    """Legend with one entry per label."""
-    handles, labels = ax.get_legend_handles_labels()
-    seen = {}
-    for h, lab in zip(handles, labels):
-        if lab and not lab.startswith("_") and lab not in seen:
-            seen[lab] = h
-    ax.legend(list(seen.values()), list(seen), **kw)
-
-
 def _limits(points, ref, pad=0.1):
     pts = np.asarray(points).ravel()
     pts = pts[np.isfinite(pts)]

@@ -26,24 +26,13 @@ def plot_determinant_roots(result, ax=None):
 
     if ax is None:
         _, ax = plt.subplots(constrained_layout=True)
-    for j in range(result.sqrtX_re.shape[1]):
-        ax.plot(
-            result.inv_k,
-            result.sqrtX_re[:, j],
-            ".",
-            ms=1.5,
-            color="#0072B2",
-            label=r"roots of Re $D$" if j == 0 else None,
-        )
-    for j in range(result.sqrtX_im.shape[1]):
-        ax.plot(
-            result.inv_k,
-            result.sqrtX_im[:, j],
-            ".",
-            ms=1.5,
-            color="#D55E00",
-            label=r"roots of Im $D$" if j == 0 else None,
-        )
+    for roots, colour, part in (
+        (result.sqrtX_re, "#0072B2", "Re"),
+        (result.sqrtX_im, "#D55E00", "Im"),
+    ):
+        for j in range(roots.shape[1]):
+            label = rf"roots of {part} $D$" if j == 0 else None
+            ax.plot(result.inv_k, roots[:, j], ".", ms=1.5, color=colour, label=label)
     for i, p in enumerate(result.points):
         ax.plot(
             1.0 / p.k,
