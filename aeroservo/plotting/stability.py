@@ -50,8 +50,11 @@ def _axes(axes, n):
 def branch_identity(result, j):
     """The name of branch ``j``: its identity where it starts (the uncoupled mode it continues).
 
-    A crossing on the branch that carries the engine's participation names it (its ``mode``
-    is the start identity); otherwise the label of the branch's first computed point.
+    The engine's :attr:`~aeroservo.analysis.continuation.results.ContinuationResult.branch_names`
+    (the :attr:`Crossing.mode` of the branch's crossings), so a branch is named alike in the
+    figures and the tables whether or not it crosses.  A result nothing named (empty
+    ``branch_names``) gets the engine's own default: the branch's dominant group at the
+    lowest value.
 
     Parameters
     ----------
@@ -59,10 +62,9 @@ def branch_identity(result, j):
     j : int
         Branch index (column of ``result.eigenvalues``).
     """
-    for c in result.crossings:
-        if c.branch == j and getattr(c, "participation", None) is not None:
-            return str(c.mode)
-    # until the engine lands: the label of the branch's first computed point
+    names = getattr(result, "branch_names", ())
+    if len(names):
+        return str(names[j])
     return str(np.asarray(result.modes)[0, j])
 
 
