@@ -342,6 +342,24 @@ def test_stability_grid_explains_every_mark(results):
     _no_code_like(fig)
 
 
+def test_branches_are_named_as_the_tables_name_them(results):
+    # source: the engine's crossings (Crossing.mode, the identity the tables print)
+    from dataclasses import replace
+
+    from aeroservo.plotting.stability import branch_identity
+
+    for r in results:
+        for c in r.crossings:
+            assert branch_identity(r, c.branch) == c.mode
+        # the two halves of a conjugate pair carry one name
+        lam0 = r.eigenvalues[0]
+        for j in np.nonzero(lam0.imag > 1e-6)[0]:
+            partner = int(np.argmin(np.abs(lam0 - lam0[j].conjugate())))
+            assert branch_identity(r, j) == branch_identity(r, partner)
+    unnamed = replace(results[2], branch_names=())
+    assert branch_identity(unnamed, 0) == str(unnamed.modes[0, 0])
+
+
 def test_single_stability_plot_keeps_its_signature(results):
     fig = Figure(layout="constrained")
     axes = results[1].plot(axes=fig.subplots(2, 1, sharex=True), hide_wake=True)

@@ -560,6 +560,13 @@ def _sweep_references(ax, result, par, sc):
         ax.axvline(ref * sc, label=label, **REFERENCE_VALUE)
 
 
+def _sweep_axes(ax, result, par, scale, top):
+    """The parameter axis (a lag axis in ms where asked) and the speed axis up to ``top``."""
+    _lag_axis(ax, par, scale)
+    ax.set_xlabel(axis_label(result, par, scale))
+    ax.set_ylim(0, top)
+
+
 def _marked_handles(marked):
     """Legend entries of the marks :func:`_draw_limit` and :func:`_draw_mode_changes` drew."""
     h = []
@@ -673,10 +680,8 @@ def plot_sweep(
             args = (ipar, sc, quantity, bands, mode_changes, cfg == cfgs[0])
             marked |= _draw_configuration(ax, result, cfg, style, *args)
         _sweep_references(ax, result, par, sc)
-        _lag_axis(ax, par, scale)
-        ax.set_xlabel(axis_label(result, par, scale))
+        _sweep_axes(ax, result, par, scale, _top(result, cfgs, ipar, result.lines.values()))
         ax.set_ylabel(rf"{_QUANTITY_NAMES[quantity]} $U_0$ [m/s]")
-        ax.set_ylim(0, _top(result, cfgs, ipar, result.lines.values()))
         ax.set_title(title if title is not None else result.title)
         if quantity == "limit":
             mark_context(ax, "y")

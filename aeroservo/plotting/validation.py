@@ -114,15 +114,7 @@ def _cross_validation_legend(ax):
     for lab, mk in (("other boundaries (state space)", "+"), ("Theodorsen, same lags", "o")):
         if lab in uniq:  # one entry for every parameter set: a neutral colour
             uniq[lab] = Line2D([], [], ls="none", marker=mk, mfc="none", color="0.35", ms=6)
-    ax.legend(
-        uniq.values(),
-        uniq.keys(),
-        fontsize="small",
-        loc="upper center",
-        bbox_to_anchor=(0.5, -0.16),
-        ncol=2,
-        frameon=False,
-    )
+    legend_outside(ax, list(uniq.values()), list(uniq), side="below", ncol=2)
 
 
 def plot_cross_validation(curves, ax=None, exact=True, colour=None):
