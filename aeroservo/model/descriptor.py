@@ -748,4 +748,5 @@ class Model(SectionOutputs, ModelBase):
 
         return section_frequency_matrix(self, U, s, C)
 
+
 diagnostics.SECTION_MODELS.append(Model)
