@@ -32,19 +32,6 @@ ALLOWED = {
     # files from windIO / OpenFAST: read in one pass each
     ("aeroservo/files/openfast.py", "read_elastodyn"): 101,
     ("aeroservo/files/windio.py", "read_windio_blade"): 116,
-    # the literal python-control block assembly (``blocks`` is already split on the branch
-    # that rewrites the loops; ``closed_loop`` is exactly 100, one line over)
-    ("aeroservo/model/blocks.py", "blocks"): 156,
-    ("aeroservo/model/blocks.py", "closed_loop"): 100,
-    # Theodorsen's flutter determinant solution of the paper layer
-    ("aeroservo/paper/theodorsen.py", "flutter"): 117,
-    # figures
-    ("aeroservo/plotting/diagnostics.py", "plot_loop_response"): 106,
-    ("aeroservo/plotting/loci.py", "plot_root_locus"): 102,
-    ("aeroservo/plotting/sweeps.py", "plot_stable_regions"): 186,
-    ("aeroservo/plotting/sweeps.py", "plot_sweep"): 213,
-    ("aeroservo/plotting/sweeps.py", "plot_divergence_reversal"): 143,
-    ("aeroservo/plotting/validation.py", "plot_cross_validation"): 101,
 }
 
 MODULES = sorted(PKG.rglob("*.py"))

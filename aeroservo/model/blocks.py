@@ -451,9 +451,8 @@ def closed_loop(model, U) -> ct.StateSpace:
     Raises
     ------
     SingularLoopError
-        For the zero-lag pressure loop at a speed where it is singular.
-    TypeError, ValueError
-        For a model the blocks cannot express (see :func:`blocks`).
+        For the zero-lag pressure loop at a speed where it is singular; TypeError or
+        ValueError for a model the blocks cannot express (see :func:`blocks`).
     """
     blks = blocks(model, U)
     U = float(np.asarray(U, dtype=float).reshape(-1)[0])
