@@ -1,14 +1,18 @@
-"""aeroservo: flutter and divergence of an airfoil section with actively controlled
-deformable flaps (Bergami & Gaunaa, Wind Energy 13 (2010) 151-166).
+"""aeroservo: flutter and divergence of an airfoil section, a finite wing or a rotating blade
+with actively controlled deformable flaps (the section model of Bergami & Gaunaa, Wind Energy
+13 (2010) 151-166, on strips along a beam).
 
 The package is in layers, each importing only from those below it:
 
-* :mod:`aeroservo.model` – shapes, section, structure, aerodynamics, integrals, controllers,
-  the descriptor and its Laurent pencil, the python-control blocks and the plant;
-* :mod:`aeroservo.files` – section files read into models and written back (beside the
-  model layer: the model does no I/O);
-* :mod:`aeroservo.analysis` – stability over the flow speed and over a gain, sweeps, loci,
-  tuning, gust loads, time marching;
+* :mod:`aeroservo.model` – the model contract (``AeroelasticModel``, ``ModelBase``, docs/contract.md);
+  shapes, section, structure, aerodynamics, integrals, controllers, the descriptor and its
+  Laurent pencil, the python-control blocks and the plant; the beam finite elements, the
+  wing (strips of the section on beam modes) and the rotating blade;
+* :mod:`aeroservo.files` – section and wing files read into models and written back, blade
+  data through windIO and openfast-io (beside the model layer: the model does no I/O);
+* :mod:`aeroservo.analysis` – stability over the flow speed, the rotor speed or a gain,
+  sweeps, loci, tuning, gust loads, time marching, the frequency-domain solution, the
+  Campbell diagram;
 * :mod:`aeroservo.paper` – the reference section and Table 1, the studies, the published
   validation data and the independent Theodorsen reference;
 * :mod:`aeroservo.plotting` – every figure (imports no numerics);
@@ -55,6 +59,17 @@ _LAZY = {
     "plant": "model.plant",
     "blocks": "model.blocks",
     "closed_loop": "model.blocks",
+    "AeroelasticModel": "model.interface",
+    "ModelBase": "model.interface",
+    "WingModel": "model.wing",
+    "SpanController": "model.wing",
+    "ControlledWing": "model.wingcontrol",
+    "FlapSegment": "model.strips",
+    "uniform_modes": "model.strips",
+    "BeamTable": "model.beam",
+    "beam_modes": "model.beam",
+    "RotorModel": "model.rotor",
+    "rotor_aero_model": "model.rotor",
     # files
     "Case": "files.schema",
     "load_case": "files.reader",
@@ -63,6 +78,7 @@ _LAZY = {
     "dumps_case": "files.writer",
     "examples": "files.examples",
     "example_path": "files.examples",
+    "load_wing": "files.wing",
     # analysis
     "stability": "analysis.stability",
     "stability_many": "analysis.stability",
@@ -74,6 +90,9 @@ _LAZY = {
     "speed_locus": "analysis.loci",
     "frequency_flutter": "analysis.frequency",
     "flutter_mode": "analysis.modes",
+    "tune": "analysis.tuning",
+    "ultimate_gain": "analysis.tuning",
+    "campbell": "analysis.campbell",
     # paper
     "CONFIGURATIONS": "paper.reference",
     "reference_model": "paper.reference",
