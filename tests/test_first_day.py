@@ -102,3 +102,35 @@ def test_identity_is_the_uncoupled_mode_nearest_in_frequency(runs):
             else:  # continues none: its dominant group at the start
                 assert c.mode == res.modes[0][b], (name, c.value)
     assert checked >= 14  # 14 of the 18 flutter crossings continue an uncoupled mode
+
+
+# ------------------------------------------------------------------ plain numbers in messages
+def _message(call):
+    with pytest.raises((ValueError, TypeError)) as exc:
+        call()
+    return str(exc.value)
+
+
+def test_error_messages_show_plain_numbers():
+    """Numbers a user passed as numpy scalars appear in the library's messages as they
+    would type them (``0.5``), never as ``np.float64(0.5)`` (numpy >= 2 reprs)."""
+    from aeroservo.model.beam import uniform_modes
+    from aeroservo.model.frequency_form import section_frequency_matrix
+    from aeroservo.model.shapes import PolynomialShape
+    from aeroservo.paper.reference import reference_model
+
+    f64 = np.float64
+    model = reference_model("flap")
+    messages = [
+        _message(lambda: uniform_modes(f64(-2.0), 1.0, 1.0, 1.0, 1.0)),
+        _message(lambda: uniform_modes(1.0, 1.0, 1.0, 1.0, f64(-0.5))),
+        _message(lambda: section_frequency_matrix(model, f64(-3.0), 1j)),
+        _message(lambda: PolynomialShape(f64(0.6), np.array([0.25, 1.0]))),
+    ]
+    from aeroservo.analysis.stability import stability
+
+    messages.append(_message(lambda: stability(model, (f64(-1.0), f64(200.0)))))
+    for text in messages:
+        assert "np.float64" not in text and "array(" not in text, text
+    assert "-2.0" in messages[0] and "-0.5" in messages[1] and "-3.0" in messages[2]
+    assert "0.25" in messages[3]

@@ -156,6 +156,23 @@ def test_csv_round_trip(tmp_path):
     assert back.point("aoa_34", omega_ratio=9.5).stable_intervals == ()
     with pytest.raises(ValueError, match="not an aeroservo sweep"):
         SweepResult.from_csv("# something else\n")
+    # the command line's convention: no comment lines, speeds in m/s, frequencies in Hz,
+    # the parameter by its name
+    text = res.to_csv()
+    assert not any(line.startswith("#") for line in text.splitlines())
+    header = text.splitlines()[0].split(",")
+    assert header[:2] == ["configuration", "omega_ratio"]
+    assert {"U_m_s", "U_hi_m_s", "frequency_Hz"} <= set(header)
+    assert "frequency" not in header and "U" not in header
+    import csv as _csv
+
+    rows = [r for r in _csv.DictReader(io.StringIO(text)) if r["record"] == "crossing"]
+    flutter = [r for r in rows if r["kind"] == "flutter"]
+    assert flutter
+    for r in flutter:  # Hz is Im λ / 2π of the row's own eigenvalue (rounded to 6 digits)
+        assert float(r["frequency_Hz"]) == pytest.approx(
+            abs(float(r["eig_im"])) / (2 * math.pi), rel=1e-5
+        )
 
 
 def _many():

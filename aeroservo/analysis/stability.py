@@ -323,15 +323,15 @@ def _check_resolvable(model, U_range, lowest, problem):
     (top,) = eigenvalues_with_rounding([problem], [U_max])
     if _unresolved(top) is None:
         raise ValueError(
-            f"U_min={U_min!r} m/s is too low for {model.label!r}: the real parts of its "
+            f"U_min={plain(U_min)} m/s is too low for {model.label!r}: the real parts of its "
             f"eigenvalues there ({abs(lam.real):.3g} 1/s) are below the rounding of the "
             f"eigenproblem ({noise:.3g} 1/s), so their sign has no meaning; choose a larger "
             "U_min"
         )
     raise ValueError(
         f"{model.label!r}: the real parts of its eigenvalues are below the rounding of the "
-        f"eigenproblem at U_min={U_min!r} m/s ({abs(lam.real):.3g} < {noise:.3g} 1/s) and "
-        f"at U_max={U_max!r} m/s as well, so no speed range helps; "
+        f"eigenproblem at U_min={plain(U_min)} m/s ({abs(lam.real):.3g} < {noise:.3g} 1/s) and "
+        f"at U_max={plain(U_max)} m/s as well, so no speed range helps; "
         f"{_extreme_entry(model, U_min)}"
     )
 

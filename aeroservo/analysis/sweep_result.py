@@ -238,28 +238,31 @@ class SweepResult(ResultMixin):
     # ----------------------------------------------------------------- CSV
     _COLUMNS = (
         "record",
-        "U",
-        "U_hi",
+        "U_m_s",
+        "U_hi_m_s",
         "kind",
         "direction",
-        "frequency",
-        "frequency_hz",
+        "frequency_Hz",
         "mode",
         "eig_re",
         "eig_im",
         "branch",
         "resolved",
+        "metadata",
     )
 
     def to_csv(self, path=None):
         """Write the sweep as CSV; returns the text when ``path`` is ``None``.
 
-        Format: ``#``-comment header lines with the metadata (JSON), then one row per
-        record, columns ``configuration, <parameters>, record, U, U_hi, kind, direction,
-        frequency (rad/s), frequency_hz, mode, eig_re, eig_im, branch, resolved``.  Records: ``point`` (one per
-        configuration and parameter values), ``crossing`` (every stability change),
-        ``stable`` (a stable interval ``[U, U_hi]``; its ends are the crossings at those
-        speeds, or the sweep's ends), ``start`` (a mode unstable at the lowest speed).
+        Format: the convention of the command line's tables (no comment lines): one row
+        per record, columns ``configuration, <parameters>, record, U_m_s, U_hi_m_s, kind,
+        direction, frequency_Hz, mode, eig_re, eig_im, branch, resolved, metadata``, the
+        parameters by their names.  Records: ``sweep`` (the first row: ``U_m_s``,
+        ``U_hi_m_s`` the sweep's speeds and ``metadata`` the labels, reference values,
+        lines, title and units as JSON), ``point`` (one per configuration and parameter
+        values), ``crossing`` (every stability change), ``stable`` (a stable interval
+        ``[U_m_s, U_hi_m_s]``; its ends are the crossings at those speeds, or the sweep's
+        ends), ``start`` (a mode unstable at the lowest speed).
         Floats are written with ``repr`` (exact round trip).
 
         Parameters
@@ -276,50 +279,36 @@ class SweepResult(ResultMixin):
 
         buf = io.StringIO()
         meta = dict(
-            parameters=list(self.parameters),
+            format="aeroservo sweep v2",
             configurations=list(self.configurations),
             labels=self.labels,
-            U_range=list(self.U_range),
             reference=self.reference,
             lines=self.lines,
             title=self.title,
             units=self.units,
         )
-        buf.write("# aeroservo sweep v1\n")
-        buf.write("# " + json.dumps(meta, ensure_ascii=False) + "\n")
         w = csv.writer(buf, lineterminator="\n")
+        n = len(self._COLUMNS)
         w.writerow(("configuration",) + tuple(self.parameters) + self._COLUMNS)
         r = repr
+        U0, U1 = (r(float(u)) for u in self.U_range)
+        empty = ("",) * len(self.parameters)
+        w.writerow(("",) + empty + ("sweep", U0, U1) + ("",) * (n - 4) + (json.dumps(meta),))
         for p in self.points:
             head = (p.configuration,) + tuple(r(float(v)) for v in p.values)
-            w.writerow(head + ("point",) + ("",) * (len(self._COLUMNS) - 1))
+            w.writerow(head + ("point",) + ("",) * (n - 1))
             for c in p.crossings:
                 lam = complex(c.eigenvalue)
-                w.writerow(
-                    head
-                    + (
-                        "crossing",
-                        r(c.U),
-                        "",
-                        c.kind,
-                        c.direction,
-                        r(c.frequency),
-                        f"{c.frequency_hz:.6g}",
-                        c.mode,
-                        r(lam.real),
-                        r(lam.imag),
-                        c.branch,
-                        int(c.resolved),
-                    )
-                )
+                hz = f"{c.frequency / (2 * math.pi):.6g}"
+                row = ("crossing", r(c.U), "", c.kind, c.direction, hz, c.mode)
+                row += (r(lam.real), r(lam.imag), c.branch, int(c.resolved), "")
+                w.writerow(head + row)
             for iv in p.stable_intervals:
-                w.writerow(head + ("stable", r(iv.lo), r(iv.hi)) + ("",) * 9)
+                w.writerow(head + ("stable", r(iv.lo), r(iv.hi)) + ("",) * (n - 3))
             for kind, mode, lam in p.unstable_at_start:
                 lam = complex(lam)
-                w.writerow(
-                    head
-                    + ("start", "", "", kind, "", "", "", mode, r(lam.real), r(lam.imag), "", "")
-                )
+                row = ("start", "", "", kind, "", "", mode, r(lam.real), r(lam.imag))
+                w.writerow(head + row + ("",) * (n - len(row)))
         text = buf.getvalue()
         if path is None:
             return text
@@ -337,42 +326,49 @@ class SweepResult(ResultMixin):
                 text = f.read()
         else:
             text = str(source)
-        lines = text.splitlines()
-        if not lines or not lines[0].startswith("# aeroservo sweep"):
-            raise ValueError("not an aeroservo sweep CSV (missing '# aeroservo sweep' header)")
-        meta = json.loads(lines[1][2:])
-        params = tuple(meta["parameters"])
-        rows = list(csv.reader(lines[2:]))
-        header = rows[0]
-        npar = len(params)
-        if tuple(header[1 : 1 + npar]) != params:
-            raise ValueError(f"CSV columns {header[1 : 1 + npar]} do not match parameters {params}")
+        rows = list(csv.reader(text.splitlines()))
+        ok = len(rows) >= 2 and rows[0][:1] == ["configuration"] and "record" in rows[0]
+        if ok:
+            npar = rows[0].index("record") - 1
+            ok = rows[1][1 + npar : 2 + npar] == ["sweep"] and rows[0][1 + npar :] == list(
+                cls._COLUMNS
+            )
+        if not ok:
+            raise ValueError(
+                "not an aeroservo sweep CSV (the header must be 'configuration, <parameters>, "
+                f"{', '.join(cls._COLUMNS)}' and the first row the 'sweep' record)"
+            )
+        params = tuple(rows[0][1 : 1 + npar])
+        first = dict(zip(cls._COLUMNS, rows[1][1 + npar :]))
+        meta = json.loads(first["metadata"])
+        U_range = (float(first["U_m_s"]), float(first["U_hi_m_s"]))
         order, data = [], {}
-        for row in rows[1:]:
+        for row in rows[2:]:
             key = (row[0], tuple(float(v) for v in row[1 : 1 + npar]))
             rec = dict(zip(cls._COLUMNS, row[1 + npar :]))
+            lam = None
+            if rec["eig_re"]:
+                lam = complex(float(rec["eig_re"]), float(rec["eig_im"]))
             if rec["record"] == "point":
                 order.append(key)
                 data[key] = dict(crossings=[], stable=[], start=[])
             elif rec["record"] == "crossing":
                 data[key]["crossings"].append(
                     Crossing(
-                        float(rec["U"]),
+                        float(rec["U_m_s"]),
                         rec["kind"],
                         int(rec["direction"]),
-                        float(rec["frequency"]),
+                        abs(lam.imag),  # Im λ [rad/s]; frequency_Hz is it over 2π, rounded
                         rec["mode"],
-                        complex(float(rec["eig_re"]), float(rec["eig_im"])),
+                        lam,
                         int(rec["branch"]),
                         bool(int(rec["resolved"])),
                     )
                 )
             elif rec["record"] == "stable":
-                data[key]["stable"].append((float(rec["U"]), float(rec["U_hi"])))
+                data[key]["stable"].append((float(rec["U_m_s"]), float(rec["U_hi_m_s"])))
             elif rec["record"] == "start":
-                data[key]["start"].append(
-                    (rec["kind"], rec["mode"], complex(float(rec["eig_re"]), float(rec["eig_im"])))
-                )
+                data[key]["start"].append((rec["kind"], rec["mode"], lam))
             else:
                 raise ValueError(f"unknown record {rec['record']!r} in sweep CSV")
         points = []
@@ -386,7 +382,7 @@ class SweepResult(ResultMixin):
             tuple(meta["configurations"]),
             meta["labels"],
             points,
-            tuple(meta["U_range"]),
+            U_range,
             meta.get("reference", {}),
             meta.get("lines", {}),
             meta.get("title", ""),

@@ -9,7 +9,7 @@ import re
 
 import numpy as np
 
-from ..errors import SectionFileError
+from ..errors import SectionFileError, plain
 from .schema import ALLOWED
 
 TWO_PI = 2.0 * math.pi
@@ -25,7 +25,7 @@ def file_name(name, value):
     if not isinstance(value, str):
         raise TypeError(
             f"{name} must be a file name (a str or os.PathLike), got {type(value).__name__} "
-            f"{value!r}"
+            f"{plain(value)}"
         )
     return value
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..errors import plain
 from ..model.aerodynamics import FLAT_PLATE, JONES, QUASI_STEADY, RISO_B1_18
 from ..model.descriptor import Model
 
@@ -455,8 +456,8 @@ class Case:
         if self.U_range is not None:
             lo, hi = (float(x) for x in self.U_range)
             if not (0 < lo < hi and math.isfinite(hi)):
-                raise ValueError(f"U_range={self.U_range!r} must be 0 < U_min < U_max [m/s]")
+                raise ValueError(f"U_range={plain(self.U_range)} must be 0 < U_min < U_max [m/s]")
             object.__setattr__(self, "U_range", (lo, hi))
         if isinstance(self.n, bool) or int(self.n) != self.n or self.n < 3:
-            raise ValueError(f"n={self.n!r} must be an integer >= 3 (speeds of the sweep)")
+            raise ValueError(f"n={plain(self.n)} must be an integer >= 3 (speeds of the sweep)")
         object.__setattr__(self, "n", int(self.n))

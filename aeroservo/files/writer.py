@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from .._io import atomic_write
+from ..errors import plain
 from ..model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from ..model.descriptor import Model
 from ..model.section import Flaps, least_flap_mass
@@ -25,7 +26,7 @@ def _toml(v):
         return str(v)
     if isinstance(v, float):
         if not math.isfinite(v):
-            raise ValueError(f"cannot write the non-finite number {v!r}")
+            raise ValueError(f"cannot write the non-finite number {plain(v)}")
         return repr(v)
     if isinstance(v, str):
         return _toml_string(v)
@@ -144,9 +145,9 @@ def dumps_case(case_or_model, *, sample=None) -> str:
     str
     """
     if sample is not None and (isinstance(sample, bool) or not isinstance(sample, int)):
-        raise TypeError(f"sample must be an integer number of points, got {sample!r}")
+        raise TypeError(f"sample must be an integer number of points, got {plain(sample)}")
     if sample is not None and sample < 4:
-        raise ValueError(f"sample={sample!r} must be >= 4 points (a cubic spline)")
+        raise ValueError(f"sample={plain(sample)} must be >= 4 points (a cubic spline)")
     case = case_or_model if isinstance(case_or_model, Case) else None
     model = case.model if case else case_or_model
     if not isinstance(model, Model):

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import check_finite, check_real
+from ..errors import plain
 
 __all__ = [
     "IndicialSet",
@@ -50,7 +51,9 @@ class IndicialSet:
         A = np.atleast_1d(check_real("A", self.A))
         bb = np.atleast_1d(check_real("b", self.b))
         if A.shape != bb.shape or A.ndim != 1:
-            raise ValueError(f"A and b must be 1-D of equal length, got {self.A!r}, {self.b!r}")
+            raise ValueError(
+                f"A and b must be 1-D of equal length, got {plain(self.A)}, {plain(self.b)}"
+            )
         check_finite("A", A)
         check_finite("b", bb)
         if np.any(bb <= 0):

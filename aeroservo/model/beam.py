@@ -34,6 +34,7 @@ import scipy.linalg
 
 from .._checks import check_int, check_nonnegative, check_real, check_scalar
 from .._io import ResultMixin
+from ..errors import plain
 
 __all__ = [
     "BeamTable",
@@ -57,7 +58,7 @@ def _array(name, value, n=None):
     if arr.ndim != 1:
         raise ValueError(f"{name} must be a 1-D array of stations, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite at every station, got {arr!r}")
+        raise ValueError(f"{name} must be finite at every station, got {plain(arr)}")
     if n is not None and arr.size != n:
         raise ValueError(f"{name} has {arr.size} stations, r has {n}: give one value per station")
     arr.setflags(write=False)
@@ -113,7 +114,7 @@ class BeamTable:
         if r.size < 2:
             raise ValueError(f"r needs at least 2 stations (root and tip), got {r.size}")
         if np.any(np.diff(r) <= 0):
-            raise ValueError(f"r must be strictly increasing, got {r!r}")
+            raise ValueError(f"r must be strictly increasing, got {plain(r)}")
         object.__setattr__(self, "r", r)
         for name in _REQUIRED[1:]:
             object.__setattr__(self, name, _array(name, getattr(self, name), r.size))
@@ -125,23 +126,25 @@ class BeamTable:
         ):
             arr = getattr(self, name)
             if np.any(arr <= 0):
-                raise ValueError(f"{name} must be > 0 at every station, got {arr!r}")
+                raise ValueError(f"{name} must be > 0 at every station, got {plain(arr)}")
         if self.I_edge is not None and (
             np.any(self.I_edge < 0) or np.any(self.I_edge > self.I_ea * (1 + 1e-12))
         ):
-            raise ValueError(f"I_edge must lie in [0, I_ea] at every station, got {self.I_edge!r}")
+            raise ValueError(
+                f"I_edge must lie in [0, I_ea] at every station, got {plain(self.I_edge)}"
+            )
         for name in ("x_ea", "x_cg"):
             arr = getattr(self, name)
             if np.any(arr < -1) or np.any(arr > 2):
                 raise ValueError(
                     f"{name} is a fraction of the chord from the leading edge; "
-                    f"got {arr!r}, allowed -1 <= {name} <= 2"
+                    f"got {plain(arr)}, allowed -1 <= {name} <= 2"
                 )
         d = self.offset
         if np.any(self.I_ea < self.mass * d**2 * (1 - 1e-9)):
             raise ValueError(
                 "I_ea must include m d² (inertia about the elastic axis): "
-                f"I_ea={self.I_ea!r} < m d²={self.mass * d**2!r}"
+                f"I_ea={plain(self.I_ea)} < m d²={plain(self.mass * d**2)}"
             )
         hub = check_nonnegative("hub_radius", float(check_scalar("hub_radius", self.hub_radius)))
         object.__setattr__(self, "hub_radius", float(hub))
@@ -347,7 +350,7 @@ def beam_matrices(table, n_elements=40, pitch=0.0, edgewise=False) -> BeamMatric
     ne = check_int("n_elements", n_elements, minimum=1)
     pitch = float(check_scalar("pitch", pitch))
     if not math.isfinite(pitch):
-        raise ValueError(f"pitch must be finite [rad], got {pitch!r}")
+        raise ValueError(f"pitch must be finite [rad], got {plain(pitch)}")
     if edgewise and table.EI_edge is None:
         raise ValueError("edgewise=True needs the table's EI_edge (edgewise bending stiffness)")
     nodes = _mesh(table.r, ne)
@@ -546,7 +549,7 @@ class BeamModes(ResultMixin):
         r = np.atleast_1d(np.asarray(check_real("r", r), dtype=float))
         lo, hi = self.r[0], self.r[-1]
         if r.ndim != 1 or np.any(r < lo - 1e-12 * (hi - lo)) or np.any(r > hi * (1 + 1e-12)):
-            raise ValueError(f"r must lie on the beam [{lo}, {hi}] m, got {r!r}")
+            raise ValueError(f"r must lie on the beam [{lo}, {hi}] m, got {plain(r)}")
         out = {"w": _hermite_at(self.r, self.shapes["w"], self.shapes["dw"], r)}
         out["theta"] = np.stack(
             [np.interp(r, self.r, self.shapes["theta"][:, k]) for k in range(len(self.names))],
@@ -690,9 +693,9 @@ def uniform_modes(length, mass, EI_flap, GJ, I_ea, n_modes=3) -> dict:
     """
     for name, val in (("length", length), ("mass", mass), ("EI_flap", EI_flap), ("GJ", GJ)):
         if not float(check_scalar(name, val)) > 0:
-            raise ValueError(f"{name} must be > 0, got {val!r}")
+            raise ValueError(f"{name} must be > 0, got {plain(val)}")
     if not float(check_scalar("I_ea", I_ea)) > 0:
-        raise ValueError(f"I_ea must be > 0, got {I_ea!r}")
+        raise ValueError(f"I_ea must be > 0, got {plain(I_ea)}")
     n = check_int("n_modes", n_modes, minimum=1)
     bl = _clamped_free_roots(n)
     L = float(length)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._checks import check_finite, check_in_open_interval, check_nonnegative
+from ..errors import plain
 
 __all__ = ["Controller", "HeavePD", "AngleOfAttack", "PressureDifference", "lag_rate"]
 
@@ -55,14 +56,14 @@ def _check_flap(ctrl):
     """``flap`` is a mode index (int >= 0) or a tuple of finite weights."""
     f = ctrl.flap
     if isinstance(f, bool) or not isinstance(f, (int, np.integer, tuple, list, np.ndarray)):
-        raise TypeError(f"flap={f!r} must be a mode index (int) or a tuple of weights")
+        raise TypeError(f"flap={plain(f)} must be a mode index (int) or a tuple of weights")
     if isinstance(f, (int, np.integer)):
         if f < 0:
             raise ValueError(f"flap={f} must be a mode index >= 0")
         return
     w = np.asarray(f, dtype=float)
     if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or not np.any(w):
-        raise ValueError(f"flap={f!r} must be a non-empty tuple of finite weights, not all 0")
+        raise ValueError(f"flap={plain(f)} must be a non-empty tuple of finite weights, not all 0")
     object.__setattr__(ctrl, "flap", tuple(float(x) for x in w))
 
 
@@ -121,7 +122,7 @@ class Controller:
             return w
         w = np.asarray(f, dtype=float)
         if w.shape != (nf,):
-            raise ValueError(f"flap={f!r} must be a mode index or {nf} weights, one per mode")
+            raise ValueError(f"flap={plain(f)} must be a mode index or {nf} weights, one per mode")
         return w
 
     def scaled(self, k: float) -> Controller:

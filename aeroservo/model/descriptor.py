@@ -25,6 +25,7 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import as_speeds, check_nonnegative, check_scalar
+from ..errors import plain
 from . import diagnostics
 from .aerodynamics import (
     RISO_B1_18,
@@ -169,7 +170,7 @@ class Model(SectionOutputs, ModelBase):
             th = tuple(float(check_scalar("t_half", t)) for t in th)
             if len(th) != self.nf:
                 raise ValueError(
-                    f"t_half={self.t_half!r} must be one number or one per flap mode ({self.nf})"
+                    f"t_half={plain(self.t_half)} must be one number or one per flap mode ({self.nf})"
                 )
             for t in th:
                 check_nonnegative("t_half", t)

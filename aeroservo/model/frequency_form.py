@@ -30,6 +30,7 @@ from collections import defaultdict
 import numpy as np
 from scipy.special import hankel2
 
+from ..errors import plain
 from . import signals
 from .aerodynamics import IndicialSet
 from .controllers import lag_rate
@@ -414,10 +415,10 @@ def section_frequency_matrix(model, U, s, C=None) -> np.ndarray:
         Rows: the structural equations of ``y, α, β_j``; columns ``q̂``.
     """
     if isinstance(U, bool) or not isinstance(U, (int, float, np.floating, np.integer)):
-        raise TypeError(f"U={U!r} must be a real number (flow speed, m/s)")
+        raise TypeError(f"U={plain(U)} must be a real number (flow speed, m/s)")
     if not (math.isfinite(U) and U > 0):
-        raise ValueError(f"U={U!r} must be finite and > 0 (flow speed, m/s)")
+        raise ValueError(f"U={plain(U)} must be finite and > 0 (flow speed, m/s)")
     s = complex(s)
     if not (math.isfinite(s.real) and math.isfinite(s.imag)):
-        raise ValueError(f"s={s!r} must be finite")
+        raise ValueError(f"s={plain(s)} must be finite")
     return FrequencyForm(model).matrix(float(U), s, C)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .._checks import check_in_open_interval
-from ..errors import SingularSensorError
+from ..errors import SingularSensorError, plain
 from .shapes import ModeShape
 
 __all__ = ["ShapeIntegrals", "SensorIntegrals", "HINGE_EXCLUSION"]
@@ -106,7 +106,7 @@ def check_eps_p(shape, eps_p):
     eps_p = float(eps_p)
     if shape.kinked and abs(eps_p - shape.eps_hp) <= HINGE_EXCLUSION:
         raise SingularSensorError(
-            f"eps_p={eps_p!r} is at the hinge eps_hp={shape.eps_hp!r} of a kinked mode shape "
+            f"eps_p={plain(eps_p)} is at the hinge eps_hp={plain(shape.eps_hp)} of a kinked mode shape "
             f"(its slope u_x jumps there), where df_dydx = d f_dydx/d eps is logarithmically "
             f"infinite; place the sensor more than {HINGE_EXCLUSION:g} away from the hinge"
         )

@@ -19,7 +19,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from ..errors import SingularLoopError
+from ..errors import SingularLoopError, plain
 
 __all__ = [
     "AeroelasticModel",
@@ -92,7 +92,7 @@ class Loop:
         flaps = tuple(self.flaps) if not isinstance(self.flaps, int) else (self.flaps,)
         if not flaps or not all(isinstance(j, (int, np.integer)) and j >= 0 for j in flaps):
             raise ValueError(
-                f"Loop flaps={self.flaps!r} must be a non-empty tuple of flap indices >= 0"
+                f"Loop flaps={plain(self.flaps)} must be a non-empty tuple of flap indices >= 0"
             )
         if len(set(flaps)) != len(flaps):
             raise ValueError(f"Loop flaps={self.flaps!r} repeats a flap")
@@ -264,10 +264,10 @@ class AeroelasticModel(Protocol):
 def _one_speed(U, parameter="U", unit="m/s"):
     """One value of the parameter as a 1-element float array (finite, > 0)."""
     if isinstance(U, bool) or not isinstance(U, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{parameter}={U!r} must be one real number [{unit}]")
+        raise TypeError(f"{parameter}={plain(U)} must be one real number [{unit}]")
     U = float(U)
     if not np.isfinite(U) or U <= 0:
-        raise ValueError(f"{parameter}={U!r} must be finite and > 0 {unit}")
+        raise ValueError(f"{parameter}={plain(U)} must be finite and > 0 {unit}")
     return np.array([U])
 
 

@@ -43,6 +43,7 @@ import control as ct
 import numpy as np
 
 from .._checks import as_speeds, check_speed
+from ..errors import plain
 from . import signals
 from .blocks import sysname
 from .controllers import Controller
@@ -384,7 +385,7 @@ class ControlledModel(ModelBase):
             s0 = model.state_scale([model.section.b * model.section.omega_alpha])[0]
             controller_scale = 1e-3 * s0[s0 > 0].min()
         if not (np.isfinite(controller_scale) and controller_scale > 0):
-            raise ValueError(f"controller_scale={controller_scale!r} must be finite and > 0")
+            raise ValueError(f"controller_scale={plain(controller_scale)} must be finite and > 0")
         self.model = model
         self.eps_ctrl, self.eps_p = eps_ctrl, eps_p
         self.controller_scale = float(controller_scale)

@@ -21,6 +21,7 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import check_int, check_nonnegative, check_real, check_scalar
+from ..errors import plain
 from .beam import BeamTable, beam_modes, ordinal
 from .interface import ModelBase
 from .wing import WingModel
@@ -32,7 +33,7 @@ def _as_rotor_speeds(Omega):
     """Rotor speeds as a 1-D float array; raise unless finite and >= 0 rad/s."""
     Om = np.atleast_1d(np.asarray(check_real("rotor speeds Omega", Omega), dtype=float))
     if Om.ndim != 1 or not np.all(np.isfinite(Om)) or np.any(Om < 0):
-        raise ValueError(f"rotor speeds Omega must be finite and >= 0 rad/s, got {Omega!r}")
+        raise ValueError(f"rotor speeds Omega must be finite and >= 0 rad/s, got {plain(Omega)}")
     return Om
 
 
@@ -94,7 +95,7 @@ class RotorModel(ModelBase):
             z = np.asarray(check_real("damping", self.damping), dtype=float)
             if z.ndim > 1 or (z.ndim == 1 and z.size != self.n_modes):
                 raise ValueError(
-                    f"damping must be one ratio or {self.n_modes} (one per mode), got {self.damping!r}"
+                    f"damping must be one ratio or {self.n_modes} (one per mode), got {plain(self.damping)}"
                 )
             check_nonnegative("damping", z)
             object.__setattr__(self, "damping", np.broadcast_to(z, (self.n_modes,)).copy())
@@ -102,7 +103,7 @@ class RotorModel(ModelBase):
             v = float(check_scalar("rated_speed", self.rated_speed))
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(
-                    f"rated_speed must be finite and > 0 rad/s, got {self.rated_speed!r}"
+                    f"rated_speed must be finite and > 0 rad/s, got {plain(self.rated_speed)}"
                 )
             object.__setattr__(self, "rated_speed", v)
 
@@ -384,7 +385,9 @@ class RotorAeroModel(WingModel):
         """
         Om = _as_rotor_speeds(U)
         if np.any(Om <= 0):
-            raise ValueError(f"rotor speeds Omega must be > 0 rad/s with aerodynamics, got {U!r}")
+            raise ValueError(
+                f"rotor speeds Omega must be > 0 rad/s with aerodynamics, got {plain(U)}"
+            )
         E, A, B = super().descriptor(Om)
         if self.centrifugal is not None:
             nm, nq = self.nm, self.nq

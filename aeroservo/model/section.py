@@ -20,6 +20,7 @@ from .._checks import (
     check_positive,
     check_scalar,
 )
+from ..errors import plain
 from .shapes import ModeShape, hinged_flap
 
 __all__ = ["Section", "Flap", "Flaps", "typical_section", "least_flap_mass"]
@@ -303,7 +304,9 @@ def _matrix(name, value, n):
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an ({n}, {n}) array of numbers, got {value!r}") from None
+        raise TypeError(
+            f"{name} must be an ({n}, {n}) array of numbers, got {plain(value)}"
+        ) from None
     if a.shape != (n, n):
         raise ValueError(f"{name} must have shape ({n}, {n}) (one row per mode), got {a.shape}")
     check_finite(name, a)
@@ -551,7 +554,7 @@ def _check_typical_parameters(
             check_scalar(name, v)
     if g != 0.0:
         raise ValueError(
-            f"g={g!r}: structural damping g is not part of the time-domain "
+            f"g={plain(g)}: structural damping g is not part of the time-domain "
             "model; use zeta_* damping ratios"
         )
     check_positive("mu", mu)
@@ -559,7 +562,7 @@ def _check_typical_parameters(
     check_in_open_interval("a", a, -1.0, 1.0, "the chord (-1, 1)")
     if not -1.0 < a + x_alpha < 1.0:
         raise ValueError(
-            f"x_alpha={x_alpha!r} puts the centre of gravity a + x_alpha = {a + x_alpha!r} "
+            f"x_alpha={plain(x_alpha)} puts the centre of gravity a + x_alpha = {plain(a + x_alpha)} "
             "off the chord: need -1 < a + x_alpha < 1"
         )
     check_nonnegative("omega_h_ratio", omega_h_ratio)

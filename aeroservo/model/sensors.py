@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._io import ResultMixin
+from ..errors import plain
 from .integrals import sensor_integrals, shape_integrals
 from .section import Flap
 from .shapes import ModeShape
@@ -147,7 +148,7 @@ def constant_pressure_point(flap, section=None, *, n=161) -> ConstantPressurePoi
 
     shape = _shape_of(flap)
     if int(n) != n or n < 11:
-        raise ValueError(f"n={n!r} must be an integer >= 11 (points of the scan)")
+        raise ValueError(f"n={plain(n)} must be an integer >= 11 (points of the scan)")
     H = shape_integrals(shape, 1.0).H_dydx
 
     def g(e):

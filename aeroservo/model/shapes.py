@@ -28,6 +28,7 @@ from numpy.polynomial import chebyshev as _cheb
 from numpy.polynomial import polynomial as _poly
 
 from .._checks import check_finite, check_in_open_interval, check_real, check_scalar
+from ..errors import plain
 
 __all__ = [
     "ModeShape",
@@ -134,12 +135,12 @@ class PolynomialShape(ModeShape):
         c = np.atleast_1d(check_real("coeffs", self.coeffs))
         if c.ndim != 1 or c.size < 2:
             raise ValueError(
-                f"coeffs must be a 1-D sequence of at least 2 numbers, got {self.coeffs!r}"
+                f"coeffs must be a 1-D sequence of at least 2 numbers, got {plain(self.coeffs)}"
             )
         check_finite("coeffs", c)
         if c[0] != 0.0:
             raise ValueError(
-                f"coeffs[0] must be 0 (the flap is continuous at the hinge), got {c[0]!r}"
+                f"coeffs[0] must be 0 (the flap is continuous at the hinge), got {plain(c[0])}"
             )
         if not np.any(c[1:]):
             raise ValueError("coeffs must not all be zero (the flap would not move)")
@@ -274,7 +275,7 @@ class FunctionShape(ModeShape):
             )
         u0 = float(np.asarray(self.func(np.array([self.eps_hp])), dtype=float)[0])
         if abs(u0) > 1e-12 * max(1.0, np.max(np.abs(coef))):
-            raise ValueError(f"func must vanish at the hinge eps_hp={self.eps_hp}, got {u0!r}")
+            raise ValueError(f"func must vanish at the hinge eps_hp={self.eps_hp}, got {plain(u0)}")
         object.__setattr__(self, "_coef", coef)
         slope0 = float(self._du_flap(np.array([self.eps_hp]))[0])
         object.__setattr__(self, "kinked", bool(abs(slope0) > 1e-10))
@@ -320,11 +321,13 @@ class SampledShape(ModeShape):
         if np.any(np.diff(e) <= 0):
             raise ValueError("eps must increase strictly from the hinge to the trailing edge")
         if e[-1] != 1.0:
-            raise ValueError(f"the last sample must be at the trailing edge eps=1, got {e[-1]!r}")
+            raise ValueError(
+                f"the last sample must be at the trailing edge eps=1, got {plain(e[-1])}"
+            )
         check_in_open_interval("eps[0] (the hinge)", e[0], -1.0, 1.0, "the chord (-1, 1)")
         if v[0] != 0.0:
             raise ValueError(
-                f"values[0] must be 0 (the flap is continuous at the hinge), got {v[0]!r}"
+                f"values[0] must be 0 (the flap is continuous at the hinge), got {plain(v[0])}"
             )
         if not np.any(v[1:]):
             raise ValueError("values are all zero (the flap would not move)")

@@ -30,6 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import plain
+
 __all__ = [
     "Signal",
     "DEFAULT_EPS_CTRL",
@@ -97,7 +99,7 @@ def _points(value, default, what):
         return (float(default),)
     pts = tuple(float(v) for v in np.atleast_1d(np.asarray(value, dtype=float)))
     if not pts or not all(math.isfinite(p) for p in pts):
-        raise ValueError(f"{what}={value!r} must be a finite number or a sequence of them")
+        raise ValueError(f"{what}={plain(value)} must be a finite number or a sequence of them")
     return pts
 
 

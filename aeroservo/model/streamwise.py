@@ -89,6 +89,7 @@ from .._checks import (
     check_positive,
     check_speed,
 )
+from ..errors import plain
 from .aerodynamics import RISO_B1_18, IndicialSet
 from .interface import ModelBase
 from .section import Section
@@ -157,7 +158,7 @@ class Profile:
         check_finite("alpha_0", self.alpha_0)
         if not abs(self.alpha_0) < 0.5:
             raise ValueError(
-                f"alpha_0={self.alpha_0!r} rad: attached flow needs |alpha_0| < 0.5 "
+                f"alpha_0={plain(self.alpha_0)} rad: attached flow needs |alpha_0| < 0.5 "
                 "rad (give it in radians)"
             )
         check_nonnegative("C_D0", self.C_D0)
@@ -437,7 +438,7 @@ class StreamwiseModel(ModelBase):
         den = s.k_alpha - g
         if np.any(np.abs(den) <= 1e-12 * s.k_alpha):
             raise ValueError(
-                f"U0 at the static divergence speed {self.divergence_speed()!r} "
+                f"U0 at the static divergence speed {plain(self.divergence_speed())} "
                 "m/s has no static equilibrium"
             )
         alpha = (2 * q * s.b * p.C_M0 - g * p.alpha_0) / den

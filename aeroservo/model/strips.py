@@ -20,6 +20,7 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 from .._checks import check_int, check_nonnegative, check_positive, check_scalar
+from ..errors import plain
 from .section import Flap, Flaps
 
 __all__ = [
@@ -36,7 +37,7 @@ def _array(name, value, n=None):
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of numbers, got {value!r}") from None
+        raise TypeError(f"{name} must be an array of numbers, got {plain(value)}") from None
     if a.ndim == 0 and n is not None:
         a = np.full(n, float(a))
     if a.ndim != 1 or (n is not None and a.size != n):
