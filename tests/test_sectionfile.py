@@ -522,17 +522,17 @@ def _two_mode_text():
 
 def test_single_tables_in_a_two_mode_file():
     t = _two_mode_text()
-    # one [controller] driving mode 1, one t_half for both actuators
+    # one [controller] on the second mode (flap = 2: modes count from 1), one t_half
     head, tail = t.split("[[controller]]", 1)
     one = (
-        head + '[controller]\ntype = "heave_pd"\nflap = 1\nA_y_per_m = -500.0\n'
+        head + '[controller]\ntype = "heave_pd"\nflap = 2\nA_y_per_m = -500.0\n'
         "B_y_s_per_m = -25.0\n\n[actuator]\nt_half_s = 0.003\n"
     )
     m = loads_case(one).model
     assert m.controller == HeavePD(-500.0, -25.0, flap=1)
     assert m.t_half == 0.003 and m.t_halves == (0.003, 0.003)
     # flap_weights: one controller driving both modes
-    w = t.replace("flap = 1\n", "flap_weights = [0.25, 1.0]\n")
+    w = t.replace("flap = 2\n", "flap_weights = [0.25, 1.0]\n")
     assert loads_case(w).model.controller[1] == AngleOfAttack(0.2, -1.0, flap=(0.25, 1.0))
     # no [flap_couplings]: the modes are independent
     nc = t.split("[flap_couplings]")[0] + "[aerodynamics]" + t.split("[aerodynamics]")[1]
@@ -541,7 +541,7 @@ def test_single_tables_in_a_two_mode_file():
     from aeroservo.model.sensors import constant_pressure_point
 
     cp = t.replace("eps_p = -0.8", 'eps_p = "constant_pressure"')
-    cp = cp.replace("flap = 0 ", "flap = 1 ", 1)
+    cp = cp.replace("flap = 1 ", "flap = 2 ", 1)
     c = loads_case(cp).model.controller[0]
     assert c.flap == 1 and c.eps_p == constant_pressure_point(cubic_flap(0.9)).eps
 
@@ -691,53 +691,59 @@ BAD_MULTI = [
     ),
     (
         "flap index out of range",
-        lambda t: t.replace("flap = 1\n", "flap = 2\n"),
+        lambda t: t.replace("flap = 2\n", "flap = 3\n"),
         "flap",
-        "controller[1]",
+        "controller[2]",
+    ),
+    (
+        "flap index zero (modes count from 1)",
+        lambda t: t.replace("flap = 2\n", "flap = 0\n"),
+        "flap",
+        "controller[2]",
     ),
     (
         "negative flap index",
-        lambda t: t.replace("flap = 1\n", "flap = -1\n"),
+        lambda t: t.replace("flap = 2\n", "flap = -1\n"),
         "flap",
-        "controller[1]",
+        "controller[2]",
     ),
     (
         "flap index not an integer",
-        lambda t: t.replace("flap = 1\n", "flap = 1.0\n"),
+        lambda t: t.replace("flap = 2\n", "flap = 2.0\n"),
         "flap",
-        "controller[1]",
+        "controller[2]",
     ),
     (
         "flap index with one mode",
-        lambda t: _t().replace("eps_p = -0.8", "eps_p = -0.8\nflap = 1"),
+        lambda t: _t().replace("eps_p = -0.8", "eps_p = -0.8\nflap = 2"),
         "flap",
         "controller",
     ),
     (
         "wrong number of weights",
-        lambda t: t.replace("flap = 1\n", "flap_weights = [1.0, 0.5, 0.2]\n"),
+        lambda t: t.replace("flap = 2\n", "flap_weights = [1.0, 0.5, 0.2]\n"),
         "flap_weights",
-        "controller[1]",
+        "controller[2]",
     ),
     (
         "weights all zero",
-        lambda t: t.replace("flap = 1\n", "flap_weights = [0.0, 0.0]\n"),
+        lambda t: t.replace("flap = 2\n", "flap_weights = [0.0, 0.0]\n"),
         "flap_weights",
-        "controller[1]",
+        "controller[2]",
     ),
     (
         "index and weights",
-        lambda t: t.replace("flap = 1\n", "flap = 1\nflap_weights = [0.0, 1.0]\n"),
+        lambda t: t.replace("flap = 2\n", "flap = 2\nflap_weights = [0.0, 1.0]\n"),
         "flap_weights",
-        "controller[1]",
+        "controller[2]",
     ),
     (
         "constant pressure of weights",
-        lambda t: t.replace("flap = 0 ", "flap_weights = [1.0, 1.0] ").replace(
+        lambda t: t.replace("flap = 1 ", "flap_weights = [1.0, 1.0] ").replace(
             "eps_p = -0.8", 'eps_p = "constant_pressure"'
         ),
         "eps_p",
-        "controller[0]",
+        "controller[1]",
     ),
     (
         "coupling rows",
@@ -793,19 +799,19 @@ BAD_MULTI = [
         "bad key of the second mode",
         lambda t: t.replace("f_fl_Hz = 80.0\nzeta_fl = 0.02", "f_fl_Hz = 80.0\nzeta_fl = -0.02"),
         "zeta_fl",
-        "flap[1]",
+        "flap[2]",
     ),
     (
         "bad shape of the second mode",
         lambda t: t.replace("eps_hp = 0.9", "eps_hp = 1.9"),
         "eps_hp",
-        "flap[1].shape",
+        "flap[2].shape",
     ),
     (
         "second controller unknown key",
         lambda t: t.replace("A_alpha = 0.2", "A_aoa = 0.2"),
         "A_aoa",
-        "controller[1]",
+        "controller[2]",
     ),
     (
         "sensor on the second mode's kinked hinge",
@@ -815,7 +821,7 @@ BAD_MULTI = [
             .replace("eps_p = -0.8", "eps_p = 0.9")
         ),
         "eps_p",
-        "controller[0]",
+        "controller[1]",
     ),
 ]
 
@@ -848,7 +854,7 @@ def test_errors_point_at_the_table_of_the_mode():
         "f_fl_Hz = 80.0\nzeta_fl = 0.02", "f_fl_Hz = 80.0\nzeta_fl = -0.02"
     )
     line = next(i for i, s in enumerate(text.splitlines(), 1) if s == "zeta_fl = -0.02")
-    with pytest.raises(SectionFileError, match=rf"x.toml:{line}: \[flap\[1\]\] zeta_fl = -0.02"):
+    with pytest.raises(SectionFileError, match=rf"x.toml:{line}: \[flap\[2\]\] zeta_fl = -0.02"):
         loads_case(text, "x.toml")
 
 

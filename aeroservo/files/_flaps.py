@@ -182,15 +182,15 @@ def _read_flap_terms(t, section, nondim):
 def tables(src, data, name):
     """``[name]`` or ``[[name]]`` as a list of :class:`Table`, and whether it is an array.
 
-    The ``k``-th table of an array is named ``name[k]`` in messages (0-based, as the
-    ``flap`` index of a controller).
+    The ``k``-th table of an array is named ``name[k]`` in messages, counted from 1 (as the
+    ``flap`` index of a controller and the command line; docs/files.md).
     """
     v = data[name]
     if not isinstance(v, list):
         return [Table(src, name, v)], False
     if not v or not all(isinstance(d, dict) for d in v):
         raise src.error("", name, f"must be a [{name}] table or [[{name}]] tables", v)
-    return [Table(src, f"{name}[{k}]", d) for k, d in enumerate(v)], True
+    return [Table(src, f"{name}[{k}]", d) for k, d in enumerate(v, 1)], True
 
 
 def read_flaps(src, data, section, nondim):

@@ -63,8 +63,8 @@ class Src:
     def line(self, table, key=None):
         """Line number of ``key`` inside ``[table]`` (or of the table header), or None.
 
-        ``table`` names the ``k``-th table of an array ``[[name]]`` as ``name[k]``
-        (``flap[1]``, ``flap[1].shape``: the sub-table after the second ``[[flap]]``).
+        ``table`` names the ``k``-th table of an array ``[[name]]`` as ``name[k]``, counted
+        from 1 (``flap[2]``, ``flap[2].shape``: the sub-table after the second ``[[flap]]``).
         """
         current, header, counts = "", None, {}
         for i, raw in enumerate(self.lines, 1):
@@ -73,7 +73,7 @@ class Src:
             if m:
                 name = m.group(2).replace(" ", "")
                 if m.group(1) == "[[":
-                    counts[name] = counts.get(name, -1) + 1
+                    counts[name] = counts.get(name, 0) + 1
                     current = f"{name}[{counts[name]}]"
                 else:
                     head, _, rest = name.partition(".")
@@ -223,8 +223,8 @@ class Table:
             i, j = np.argwhere(~np.isclose(a, a.T, rtol=1e-12, atol=0.0))[0]
             raise self.err(
                 key,
-                f"must be symmetric: row {i} column {j} is {float(a[i, j])!r}, "
-                f"row {j} column {i} is {float(a[j, i])!r} (rows and columns 0-based)",
+                f"must be symmetric: row {i + 1} column {j + 1} is {float(a[i, j])!r}, "
+                f"row {j + 1} column {i + 1} is {float(a[j, i])!r} (the modes, from 1)",
             )
         return tuple(tuple(float(x) for x in r) for r in v)
 

@@ -133,10 +133,10 @@ def _read_drive(t, nf):
     if t.has("flap") and t.has("flap_weights"):
         raise t.err(
             "flap_weights",
-            "give either flap (the index of one mode) or flap_weights (one weight per mode), "
+            "give either flap (the number of one mode, from 1) or flap_weights (one weight per mode), "
             "not both",
         )
-    modes = f"{nf} flap mode{'s' if nf != 1 else ''} ([flap] tables in order, 0-based)"
+    modes = f"{nf} flap mode{'s' if nf != 1 else ''} ([flap] tables in order, from 1)"
     if t.has("flap_weights"):
         w = t.numbers("flap_weights", what=f"an array of {nf} numbers, one weight per mode")
         if len(w) != nf:
@@ -148,10 +148,16 @@ def _read_drive(t, nf):
         return 0
     t.used.add("flap")
     j = t.data["flap"]
-    if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < nf:
-        last = f"0..{nf - 1}" if nf > 1 else "0"
-        raise t.err("flap", f"must be the index of one of the {modes}: an integer {last}")
-    return j
+    if j == 0 and not isinstance(j, bool) and isinstance(j, int):
+        raise t.err(
+            "flap",
+            "modes count from 1, as the [[flap]] tables and the command line: "
+            "flap = 1 is the first [[flap]] table",
+        )
+    if isinstance(j, bool) or not isinstance(j, int) or not 1 <= j <= nf:
+        last = f"1..{nf}" if nf > 1 else "1"
+        raise t.err("flap", f"must be the number of one of the {modes}: an integer {last}")
+    return j - 1  # the model's index (Python's, from 0)
 
 
 def _read_controller(t, modes):

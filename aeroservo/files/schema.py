@@ -368,7 +368,14 @@ KEYS = (
             "none | heave_pd | angle_of_attack | pressure_difference",
             "built-in controller (§4)",
         ),
-        ("flap", _INT, "-", "0", "0 .. (flap modes - 1)", "the flap mode it drives"),
+        (
+            "flap",
+            _INT,
+            "-",
+            "1",
+            "1 .. (flap modes)",
+            "the flap mode it drives, from 1 (1: the first [[flap]] table)",
+        ),
         (
             "flap_weights",
             _ARR,

@@ -111,7 +111,7 @@ def _controller_items(c, nf):
     if isinstance(c.flap, tuple):
         items.insert(1, ("flap_weights", c.flap))
     elif nf > 1 or c.flap != 0:
-        items.insert(1, ("flap", int(c.flap)))
+        items.insert(1, ("flap", int(c.flap) + 1))  # the file counts modes from 1
     return items
 
 
@@ -123,7 +123,7 @@ def _refuse_heavy_flaps(model):
         least = least_flap_mass(f, model.section.b)
         if least is not None and least[0] > m * (1.0 + 1e-9):
             mass, term, umax = least
-            which = "the flap" if model.nf == 1 else f"flap mode {j}"
+            which = "the flap" if model.nf == 1 else f"flap mode {j + 1}"
             raise ValueError(
                 f"cannot write {which}: with {term} = {getattr(f, term):.6g} and its shape "
                 f"(max |u/b| = {umax:.4g} per unit β) it weighs at least {mass:.6g} kg/m, more "
