@@ -134,3 +134,33 @@ def test_error_messages_show_plain_numbers():
         assert "np.float64" not in text and "array(" not in text, text
     assert "-2.0" in messages[0] and "-0.5" in messages[1] and "-3.0" in messages[2]
     assert "0.25" in messages[3]
+
+
+# ------------------------------------------------------------------ divergence eigenvector
+def test_divergence_eigenvector_is_the_static_closed_form():
+    """Why the reference section's divergence shows ~100 % heave participation: it is the
+    static eigenvector's true displacement share, not a weighting error.  Closed form of the
+    typical section at λ = 0 (steady lift 2π q c α at the quarter chord, C(0) = 1):
+    q_D = K_α / (2π c e) with e the elastic axis behind the quarter chord, and the heave
+    spring's deflection under that lift y = 2π q_D c α / K_y, so y/(b α) = K_α/(e K_y b)
+    (210 here: the heave spring is 100 times softer in ω²).  The weights are y/b and α
+    (rad) with velocities zero at λ = 0, so heave/(heave + pitch) = r²/(r² + 1)."""
+    from aeroservo.analysis.stability import stability
+    from aeroservo.paper.reference import reference_model
+
+    m = reference_model("rigid")
+    s = m.section
+    K_y = s.m * s.omega_y**2
+    I_ea = s.I_cg + s.m * ((s.eps_cg - s.eps_ea) * s.b) ** 2
+    K_a = I_ea * s.omega_alpha**2
+    c, e = 2 * s.b, (s.eps_ea + 0.5) * s.b
+    U_D = math.sqrt(2 * K_a / (2 * math.pi * c * e) / s.rho)
+    r = K_a / (e * K_y * s.b)
+    (div,) = [x for x in stability(m, (1.0, 400.0)).crossings if x.kind == "divergence"]
+    assert div.U == pytest.approx(U_D, rel=1e-6)
+    names = list(m.state_names)
+    v = div.eigenvector
+    ratio = v[names.index("y")] / (s.b * v[names.index("alpha")])
+    assert ratio.real == pytest.approx(r, rel=1e-6) and abs(ratio.imag) < 1e-9 * r
+    p = div.participation
+    assert p["heave"] / (p["heave"] + p["pitch"]) == pytest.approx(r**2 / (r**2 + 1), rel=1e-9)
