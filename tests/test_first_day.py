@@ -102,3 +102,65 @@ def test_identity_is_the_uncoupled_mode_nearest_in_frequency(runs):
             else:  # continues none: its dominant group at the start
                 assert c.mode == res.modes[0][b], (name, c.value)
     assert checked >= 14  # 14 of the 18 flutter crossings continue an uncoupled mode
+
+
+# ------------------------------------------------------------------ plain numbers in messages
+def _message(call):
+    with pytest.raises((ValueError, TypeError)) as exc:
+        call()
+    return str(exc.value)
+
+
+def test_error_messages_show_plain_numbers():
+    """Numbers a user passed as numpy scalars appear in the library's messages as they
+    would type them (``0.5``), never as ``np.float64(0.5)`` (numpy >= 2 reprs)."""
+    from aeroservo.model.beam import uniform_modes
+    from aeroservo.model.frequency_form import section_frequency_matrix
+    from aeroservo.model.shapes import PolynomialShape
+    from aeroservo.paper.reference import reference_model
+
+    f64 = np.float64
+    model = reference_model("flap")
+    messages = [
+        _message(lambda: uniform_modes(f64(-2.0), 1.0, 1.0, 1.0, 1.0)),
+        _message(lambda: uniform_modes(1.0, 1.0, 1.0, 1.0, f64(-0.5))),
+        _message(lambda: section_frequency_matrix(model, f64(-3.0), 1j)),
+        _message(lambda: PolynomialShape(f64(0.6), np.array([0.25, 1.0]))),
+    ]
+    from aeroservo.analysis.stability import stability
+
+    messages.append(_message(lambda: stability(model, (f64(-1.0), f64(200.0)))))
+    for text in messages:
+        assert "np.float64" not in text and "array(" not in text, text
+    assert "-2.0" in messages[0] and "-0.5" in messages[1] and "-3.0" in messages[2]
+    assert "0.25" in messages[3]
+
+
+# ------------------------------------------------------------------ divergence eigenvector
+def test_divergence_eigenvector_is_the_static_closed_form():
+    """Why the reference section's divergence shows ~100 % heave participation: it is the
+    static eigenvector's true displacement share, not a weighting error.  Closed form of the
+    typical section at λ = 0 (steady lift 2π q c α at the quarter chord, C(0) = 1):
+    q_D = K_α / (2π c e) with e the elastic axis behind the quarter chord, and the heave
+    spring's deflection under that lift y = 2π q_D c α / K_y, so y/(b α) = K_α/(e K_y b)
+    (210 here: the heave spring is 100 times softer in ω²).  The weights are y/b and α
+    (rad) with velocities zero at λ = 0, so heave/(heave + pitch) = r²/(r² + 1)."""
+    from aeroservo.analysis.stability import stability
+    from aeroservo.paper.reference import reference_model
+
+    m = reference_model("rigid")
+    s = m.section
+    K_y = s.m * s.omega_y**2
+    I_ea = s.I_cg + s.m * ((s.eps_cg - s.eps_ea) * s.b) ** 2
+    K_a = I_ea * s.omega_alpha**2
+    c, e = 2 * s.b, (s.eps_ea + 0.5) * s.b
+    U_D = math.sqrt(2 * K_a / (2 * math.pi * c * e) / s.rho)
+    r = K_a / (e * K_y * s.b)
+    (div,) = [x for x in stability(m, (1.0, 400.0)).crossings if x.kind == "divergence"]
+    assert div.U == pytest.approx(U_D, rel=1e-6)
+    names = list(m.state_names)
+    v = div.eigenvector
+    ratio = v[names.index("y")] / (s.b * v[names.index("alpha")])
+    assert ratio.real == pytest.approx(r, rel=1e-6) and abs(ratio.imag) < 1e-9 * r
+    p = div.participation
+    assert p["heave"] / (p["heave"] + p["pitch"]) == pytest.approx(r**2 / (r**2 + 1), rel=1e-9)

@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from .._io import atomic_write
+from ..errors import plain
 from ..model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from ..model.descriptor import Model
 from ..model.section import Flaps, least_flap_mass
@@ -25,7 +26,7 @@ def _toml(v):
         return str(v)
     if isinstance(v, float):
         if not math.isfinite(v):
-            raise ValueError(f"cannot write the non-finite number {v!r}")
+            raise ValueError(f"cannot write the non-finite number {plain(v)}")
         return repr(v)
     if isinstance(v, str):
         return _toml_string(v)
@@ -110,7 +111,7 @@ def _controller_items(c, nf):
     if isinstance(c.flap, tuple):
         items.insert(1, ("flap_weights", c.flap))
     elif nf > 1 or c.flap != 0:
-        items.insert(1, ("flap", int(c.flap)))
+        items.insert(1, ("flap", int(c.flap) + 1))  # the file counts modes from 1
     return items
 
 
@@ -122,7 +123,7 @@ def _refuse_heavy_flaps(model):
         least = least_flap_mass(f, model.section.b)
         if least is not None and least[0] > m * (1.0 + 1e-9):
             mass, term, umax = least
-            which = "the flap" if model.nf == 1 else f"flap mode {j}"
+            which = "the flap" if model.nf == 1 else f"flap mode {j + 1}"
             raise ValueError(
                 f"cannot write {which}: with {term} = {getattr(f, term):.6g} and its shape "
                 f"(max |u/b| = {umax:.4g} per unit β) it weighs at least {mass:.6g} kg/m, more "
@@ -144,9 +145,9 @@ def dumps_case(case_or_model, *, sample=None) -> str:
     str
     """
     if sample is not None and (isinstance(sample, bool) or not isinstance(sample, int)):
-        raise TypeError(f"sample must be an integer number of points, got {sample!r}")
+        raise TypeError(f"sample must be an integer number of points, got {plain(sample)}")
     if sample is not None and sample < 4:
-        raise ValueError(f"sample={sample!r} must be >= 4 points (a cubic spline)")
+        raise ValueError(f"sample={plain(sample)} must be >= 4 points (a cubic spline)")
     case = case_or_model if isinstance(case_or_model, Case) else None
     model = case.model if case else case_or_model
     if not isinstance(model, Model):
