@@ -34,6 +34,7 @@ SUBCOMMANDS = {
     "validate": ("validate", "cross-validate the state-space tool against Theodorsen's method"),
     "study": ("study", "the paper's parameter studies (figure and data)"),
     "tune": ("tune", "Ziegler-Nichols tuning of a controller gain"),
+    "modes": ("modes", "natural frequencies and names of a file's structural modes in vacuum"),
 }
 
 

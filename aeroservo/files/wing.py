@@ -23,7 +23,7 @@ from ..errors import SectionFileError
 from ..model.strips import STRIP_RULES, FlapSegment, SpanTable, uniform_modes
 from ..model.wing import SpanController, WingModel, local_section
 from ._flaps import _read_flap_terms
-from ._source import NONNEG, POS, Src, Table, file_name, wrap
+from ._source import NONNEG, POS, Src, Table, file_name, parse_toml, wrap
 from .reader import _read_aero, _read_controller
 
 __all__ = [
@@ -258,18 +258,11 @@ def loads_wing(text, path="<string>") -> WingCase:
     path : str
         File name used in error messages (and the folder of a CSV table).
     """
-    import tomllib
-
     if not isinstance(text, str):
         raise TypeError(f"text must be a str (the TOML text), got {type(text).__name__}")
     path = file_name("path", path)
     src = Src(str(path), text)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        m = re.search(r"line (\d+)", str(exc))
-        where = f"{path}:{m.group(1)}" if m else str(path)
-        raise SectionFileError(f"{where}: not valid TOML: {exc}", path=str(path)) from None
+    data = parse_toml(text, path)
     for k, v in data.items():
         if isinstance(v, (dict, list)) and k not in TABLES:
             raise src.error(k, None, f"unknown table; allowed: {', '.join(TABLES)}")

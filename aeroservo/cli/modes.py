@@ -1,0 +1,137 @@
+"""``aeroservo modes FILE``: the structural modes in vacuum of a section or wing file."""
+
+from __future__ import annotations
+
+DESCRIPTION = (
+    "Natural frequencies [Hz] and names of the structural modes in vacuum of a section or "
+    "wing file (no air, controllers open): the uncoupled frequency of each coordinate "
+    "(sqrt(K_ii/M_ii)) and the coupled modes (K v = omega^2 M v), each named by the "
+    "coordinate holding most of its kinetic energy. --plot draws a wing's coupled mode "
+    "shapes along the span (bending and twist)."
+)
+
+
+def add_arguments(p):
+    """Arguments of ``aeroservo modes``."""
+    from ._common import add_file_argument, add_output_arguments
+
+    add_file_argument(p)
+    add_output_arguments(p)
+
+
+def vacuum_modes(model) -> dict:
+    """Uncoupled and coupled vacuum modes of a model with ``structure`` and ``dof_names``.
+
+    Returns
+    -------
+    dict
+        ``'names'`` of the coordinates, ``'uncoupled_Hz'`` (``sqrt(K_ii/M_ii)/2π``),
+        ``'coupled_Hz'`` ascending, ``'coupled_names'`` (the dominant coordinate) and
+        ``'vectors'`` (columns, mass-normalised).
+    """
+    import numpy as np
+    from scipy.linalg import eigh
+
+    M, _, K, _ = model.structure
+    names = tuple(model.dof_names)
+    two_pi = 2.0 * np.pi
+    unc = np.sqrt(np.abs(np.diag(K) / np.diag(M))) / two_pi
+    lam, V = eigh(K, M)
+    share = V * (M @ V)  # kinetic-energy share of each coordinate, columns sum to 1
+    dom = np.argmax(np.abs(share), axis=0)
+    return dict(
+        names=names,
+        uncoupled_Hz=unc,
+        coupled_Hz=np.sqrt(np.abs(lam)) / two_pi,
+        coupled_names=tuple(names[i] for i in dom),
+        vectors=V,
+    )
+
+
+def _span_figure(model, vm, header):
+    """The coupled modes of a wing along the span: bending (top), twist (bottom)."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    nm = model.nm
+    r = np.linspace(0.0, model.table.length, 41)
+    W, TH = model.modes.at(r)
+    fig, (aw, at) = plt.subplots(2, 1, sharex=True, figsize=(7, 6), constrained_layout=True)
+    for j, (f, name) in enumerate(zip(vm["coupled_Hz"], vm["coupled_names"])):
+        q = vm["vectors"][:nm, j]
+        w, th = W @ q, TH @ q
+        scale = max(np.max(np.abs(w)) * 1.0, np.max(np.abs(th)) * model.table.chord[0] / 2, 1e-300)
+        k = np.argmax(np.abs(w) + np.abs(th) * model.table.chord[0] / 2)
+        sign = 1.0 if (w[k] + th[k]) >= 0 else -1.0
+        label = f"{j + 1}: {name}, {f:.4g} Hz"
+        (line,) = aw.plot(r, sign * w / scale, marker="o", ms=2.5, label=label)
+        at.plot(
+            r,
+            sign * th * model.table.chord[0] / 2 / scale,
+            marker="o",
+            ms=2.5,
+            color=line.get_color(),
+        )
+    aw.set_ylabel("bending w (scaled) [-]")
+    at.set_ylabel("twist θ b (scaled) [-]")
+    at.set_xlabel("span station r [m]")
+    aw.set_title(header, fontsize=9)
+    fig.legend(loc="outside right upper", fontsize=7)
+    for ax in (aw, at):
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        ax.grid(alpha=0.3)
+    return fig
+
+
+def run(args) -> int:
+    """Run ``aeroservo modes``."""
+    from ._common import csv_text, figure_writer, json_text, report, start
+
+    run = start(args)
+    model = run.model
+    is_wing = hasattr(model, "modes") and hasattr(model, "span_shapes")
+    if "plot" in run.outputs and not is_wing:
+        raise ValueError(
+            f"--plot {args.plot!r}: a section has no span to draw mode shapes along; "
+            "--plot works on wing files"
+        )
+    vm = vacuum_modes(model)
+    print(f"{run.header}: structural modes in vacuum", flush=True)
+    wn = max([10] + [len(n) for n in vm["names"] + vm["coupled_names"]])
+    print(
+        f"{'mode':>4}  {'coupled':<{wn}}  {'f [Hz]':>10}    {'coordinate':<{wn}}  {'uncoupled f [Hz]':>16}"
+    )
+    rows = []
+    for j in range(len(vm["names"])):
+        print(
+            f"{j + 1:>4}  {vm['coupled_names'][j]:<{wn}}  {vm['coupled_Hz'][j]:>10.5g}    "
+            f"{vm['names'][j]:<{wn}}  {vm['uncoupled_Hz'][j]:>16.5g}"
+        )
+        rows.append(
+            dict(record="coupled", mode=j + 1, name=vm["coupled_names"][j],
+                 frequency_Hz=float(vm["coupled_Hz"][j]))
+        )  # fmt: skip
+    for j, name in enumerate(vm["names"]):
+        rows.append(
+            dict(
+                record="uncoupled", mode=j + 1, name=name, frequency_Hz=float(vm["uncoupled_Hz"][j])
+            )
+        )
+    data = dict(
+        command="modes",
+        file=args.file,
+        label=model.label,
+        coupled=[r for r in rows if r["record"] == "coupled"],
+        uncoupled=[r for r in rows if r["record"] == "uncoupled"],
+    )
+    if "plot" in run.outputs:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        run.out.add(run.outputs["plot"], figure_writer(_span_figure(model, vm, model.label)))
+    run.out.add_text(run.outputs.get("json"), json_text(data))
+    run.out.add_text(
+        run.outputs.get("csv"), csv_text(rows, ("record", "mode", "name", "frequency_Hz"))
+    )
+    report(run.out.commit())
+    return 0

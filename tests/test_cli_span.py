@@ -1,0 +1,114 @@
+"""The span subcommands on wing and multi-loop files, run as fresh processes.
+
+Independent sources: the closed-form clamped-free modes of a uniform beam (bending
+``ω_n = (β_n L)² sqrt(EI/(m L⁴))`` with ``β_n L = 1.87510407, 4.69409113``, the roots of
+``1 + cos x cosh x = 0`` tabulated by Blevins, *Formulas for Natural Frequency and Mode
+Shape*, 1979, table 8-1; torsion ``ω_n = (2n-1)π/2 sqrt(GJ/(I L²))``), python-control's
+``margin`` on the loop transfer, and the operating system (exit status, streams, files).
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(ROOT, "aeroservo", "data")
+
+#: A uniform wing whose centre of gravity is on the elastic axis: bending and torsion
+#: uncouple, and the coupled modes are the closed-form ones.
+L, EI, GJ, M, I = 6.0, 9.0e6, 1.0e6, 36.0, 8.0
+UNCOUPLED_WING = f"""
+name = "uniform wing, cg on the elastic axis"
+[wing]
+length_m = {L}
+chord_m = 1.8
+x_ea = 0.35
+x_cg = 0.35
+mass_kg_m = {M}
+I_ea_kg_m = {I}
+EI_flap_N_m2 = {EI}
+GJ_N_m2 = {GJ}
+[modes]
+method = "{{method}}"
+{{extra}}
+"""
+
+
+def aeroservo(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-W", "error", "-m", "aeroservo", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def _closed_form_Hz():
+    bend = [x**2 * math.sqrt(EI / (M * L**4)) for x in (1.87510407, 4.69409113)]
+    tors = [(2 * n - 1) * math.pi / 2 * math.sqrt(GJ / (I * L**2)) for n in (1, 2)]
+    return {
+        "bending1": bend[0],
+        "bending2": bend[1],
+        "torsion1": tors[0],
+        "torsion2": tors[1],
+    }
+
+
+@pytest.mark.parametrize(
+    "method, extra, rtol",
+    [
+        ("closed_form", "n_bending = 2\nn_torsion = 2", 1e-7),
+        ("beam", "n_modes = 4\nn_elements = 160", 1e-4),  # finite elements, converged (h²)
+    ],
+)
+def test_modes_of_a_uniform_wing_are_the_closed_form_ones(tmp_path, method, extra, rtol):
+    f = tmp_path / "w.toml"
+    f.write_text(UNCOUPLED_WING.format(method=method, extra=extra))
+    p = aeroservo("modes", str(f), "--json", "-", "--plot", str(tmp_path / "m.png"))
+    assert p.returncode == 0, p.stderr
+    data = json.loads(p.stdout)
+    want = {k: v / (2 * math.pi) for k, v in _closed_form_Hz().items()}
+    got = [(r["name"].replace(" ", ""), r["frequency_Hz"]) for r in data["coupled"]]
+    assert len(got) == 4
+    assert [n for n, _ in got] == sorted(want, key=want.get)
+    for name, fz in got:
+        assert fz == pytest.approx(want[name], rel=rtol), name
+    assert (tmp_path / "m.png").stat().st_size > 0
+
+
+def test_modes_csv_and_a_section_file(tmp_path):
+    out = tmp_path / "m.csv"
+    p = aeroservo("modes", os.path.join(DATA, "two_flap_modes.toml"), "--csv", str(out))
+    assert p.returncode == 0, p.stderr
+    lines = out.read_text().splitlines()
+    assert lines[0] == "record,mode,name,frequency_Hz"
+    unc = {r.split(",")[2]: float(r.split(",")[3]) for r in lines[1:] if r.startswith("uncoupled")}
+    # the file's own uncoupled frequencies: f_y = 1 Hz, f_fl = 50 and 80 Hz (the section's
+    # heave spring is k_y = m ω_y² on the total mass; pitch is about the elastic axis)
+    assert unc["y"] == pytest.approx(1.0, rel=1e-9)
+    assert unc["beta1"] == pytest.approx(50.0, rel=1e-9)
+    assert unc["beta2"] == pytest.approx(80.0, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["modes", "two.toml", "--plot", "x.png"], "a section has no span"),
+        (["modes", "two.toml", "--json", "two.toml"], "overwrite"),
+    ],
+)
+def test_new_errors_are_one_line_exit_2(tmp_path, args, words):
+    src = os.path.join(DATA, "two_flap_modes.toml")
+    (tmp_path / "two.toml").write_bytes(open(src, "rb").read())
+    before = (tmp_path / "two.toml").read_bytes()
+    p = aeroservo(*args, cwd=tmp_path)
+    assert p.returncode == 2, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert words in p.stderr
+    assert (tmp_path / "two.toml").read_bytes() == before
+    assert not (tmp_path / "x.png").exists()
