@@ -112,3 +112,40 @@ def test_new_errors_are_one_line_exit_2(tmp_path, args, words):
     assert words in p.stderr
     assert (tmp_path / "two.toml").read_bytes() == before
     assert not (tmp_path / "x.png").exists()
+
+
+def _margin_gain(loop_index, U):
+    """python-control's gain margin of the loop transfer (the model's ``open_loop``)."""
+    import control
+
+    from aeroservo.files import load_case
+
+    model = load_case(os.path.join(DATA, "two_flap_modes.toml")).model
+    gm, _, _, _ = control.margin(model.open_loop(U, loop_index))
+    return gm
+
+
+@pytest.mark.parametrize("loop, index", [("aoa", 1), ("1", 0)])
+def test_locus_loop_names_the_loops_and_crosses_at_the_gain_margin(loop, index):
+    f = os.path.join(DATA, "two_flap_modes.toml")
+    p = aeroservo("locus", f, "--speed", "60", "--loop", loop, "--json", "-")
+    assert p.returncode == 0, p.stderr
+    data = json.loads(p.stdout)
+    assert data["loops"] == ["dp", "aoa"]
+    assert data["loop_number"] == index + 1
+    first = min(c["k"] for c in data["crossings"] if c["direction"] == 1)  # 1: stability lost
+    assert first == pytest.approx(_margin_gain(index, 60.0), rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["locus", "two.toml", "--speed", "60"], "2 loops (1 = dp, 2 = aoa); choose one"),
+        (["locus", "two.toml", "--speed", "60", "--loop", "3"], "from 1 to 2 (1 = dp, 2 = aoa)"),
+        (["locus", "two.toml", "--speed", "60", "--loop", "0"], "from 1 to 2"),
+        (["tune", "two.toml", "--loop", "vane"], "is not a loop of"),
+        (["tune", "--loop", "1"], "the reference section has one loop"),
+    ],
+)
+def test_loop_errors_are_one_line_exit_2(tmp_path, args, words):
+    test_new_errors_are_one_line_exit_2(tmp_path, args, words)

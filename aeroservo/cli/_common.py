@@ -479,3 +479,42 @@ def stability_json(results, labels=None, **meta) -> dict:
 def report(paths):
     for p in paths:
         print(f"wrote {p}")
+
+
+def add_loop_argument(p):
+    """``--loop NAME|INDEX``: one of the file's feedback loops (the others closed)."""
+    p.add_argument(
+        "--loop",
+        default=None,
+        metavar="NAME|INDEX",
+        help="the loop whose gain is varied, by name or number (1 = the first [[controller]] "
+        "or span controller); the other loops stay closed; needed with several loops",
+    )
+
+
+def choose_loop(model, text, header, what="a root locus") -> int:
+    """The 0-based index of the loop ``--loop text`` names among ``model.loops``.
+
+    ``text`` is a loop name or its number counted from 1; ``None`` chooses the only loop.
+    No loop, several loops without ``--loop``, or an unknown one are a one-line
+    :class:`ValueError` listing the loops.
+    """
+    loops = tuple(getattr(model, "loops", ()) or ())
+    if not loops:
+        raise ValueError(f"{header}: {what} needs a controller; the file has none")
+    listing = ", ".join(f"{i + 1} = {clean(lp.name)}" for i, lp in enumerate(loops))
+    names = [lp.name for lp in loops]
+    if text is None:
+        if len(loops) == 1:
+            return 0
+        raise ValueError(
+            f"{header}: {len(loops)} loops ({listing}); choose one with --loop NAME|INDEX"
+        )
+    if text in names:
+        return names.index(text)
+    if text.strip().isdigit() and 1 <= int(text) <= len(loops):
+        return int(text) - 1
+    raise ValueError(
+        f"--loop {clean(repr(text))} is not a loop of {header}; choose a name or a number "
+        f"from 1 to {len(loops)} ({listing})"
+    )

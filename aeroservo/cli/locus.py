@@ -12,9 +12,10 @@ DESCRIPTION = (
 
 def add_arguments(p):
     """Arguments of ``aeroservo locus``."""
-    from ._common import add_file_argument, add_output_arguments
+    from ._common import add_file_argument, add_loop_argument, add_output_arguments
 
     add_file_argument(p)
+    add_loop_argument(p)
     p.add_argument("--speed", type=positive_arg, required=True, help="flow speed U0 [m/s]")
     p.add_argument(
         "--k-max", type=positive_arg, default=None, help="largest gain multiplier (default: auto)"
@@ -24,16 +25,24 @@ def add_arguments(p):
 
 def run(args) -> int:
     """Run ``aeroservo locus``."""
-    from ._common import csv_text, figure_writer, json_text, report, result_data, start
+    from ._common import (
+        choose_loop,
+        csv_text,
+        figure_writer,
+        json_text,
+        report,
+        result_data,
+        start,
+    )
 
     run = start(args)
     model = run.model
-    if model.controller is None:
-        raise ValueError(f"{run.header}: a root locus needs a [controller] (type is none)")
+    i = choose_loop(model, args.loop, run.header)
     from ..analysis.loci import root_locus
 
-    print(f"{run.header}, U0 = {args.speed:g} m/s", flush=True)
-    res = root_locus(model, args.speed, k_max=args.k_max)
+    loop_name = model.loops[i].name
+    print(f"{run.header}, U0 = {args.speed:g} m/s, loop {i + 1} ({loop_name})", flush=True)
+    res = root_locus(model, args.speed, k_max=args.k_max, loop=i)
     print(res.summary())
     crossings = [result_data(c) for c in res.crossings]
     rows = [dict(record="crossing", **c) for c in crossings]
@@ -42,6 +51,9 @@ def run(args) -> int:
         command="locus",
         file=args.file,
         label=res.label,
+        loop=loop_name,
+        loop_number=i + 1,
+        loops=[lp.name for lp in model.loops],
         U_m_s=res.U,
         crossings=crossings,
         stable_gain_intervals=[list(iv) for iv in res.stable_gain_intervals],

@@ -14,9 +14,10 @@ DESCRIPTION = (
 
 def add_arguments(p):
     """Arguments of ``aeroservo tune``."""
-    from ._common import CONTROLLERS, add_file_argument, add_output_arguments
+    from ._common import CONTROLLERS, add_file_argument, add_loop_argument, add_output_arguments
 
     add_file_argument(p, required=False)
+    add_loop_argument(p)
     p.add_argument(
         "--controller",
         default=None,
@@ -99,7 +100,7 @@ def ultimate_lines(u, reference_name) -> list:
 
 def run(args) -> int:
     """Run ``aeroservo tune``."""
-    from ._common import TUNING_RULES, csv_text, json_text, report, start
+    from ._common import TUNING_RULES, choose_loop, csv_text, json_text, report, start
 
     if args.rule != "all" and args.rule not in TUNING_RULES:
         raise ValueError(
@@ -107,15 +108,21 @@ def run(args) -> int:
         )
     if args.file is not None and (args.controller is not None or args.omega_ratio is not None):
         raise ValueError("--controller and --omega-ratio are the reference section's")
+    if args.file is None and args.loop is not None:
+        raise ValueError("--loop chooses a loop of FILE; the reference section has one loop")
     run = start(args)
     from ..analysis.tuning import tune
 
     if args.file is not None:
         model = run.model
-        if model.controller is None:
-            raise ValueError(f"{run.header}: tuning needs a [controller] (type is none)")
+        loop = choose_loop(model, args.loop, run.header, "tuning")
+        if not hasattr(model, "controller"):  # the tuned models rescale a section's controllers
+            raise ValueError(
+                f"{run.header}: tuning a wing's span controllers is not supported yet; "
+                "'aeroservo locus FILE --loop ...' gives the loop's crossing gains"
+            )
         U_range = run.case.U_range or (1.0, 300.0)
-        title = f"Ziegler-Nichols tuning, {run.header}"
+        title = f"Ziegler-Nichols tuning, {run.header}, loop {loop + 1} ({model.loops[loop].name})"
         reference_name = "file's"
     else:
         from ..paper.reference import reference_model
@@ -126,12 +133,12 @@ def run(args) -> int:
             t_half=args.t_half or 0.0,
             omega_ratio=omega_ratio,
         )
-        U_range = (1.0, 300.0)
+        U_range, loop = (1.0, 300.0), None
         title = f"Ziegler-Nichols tuning, reference section, ω_fl/ω_α = {omega_ratio:g}"
         reference_name = "Table 1"
     rules = None if args.rule == "all" else [args.rule]
     print(title, flush=True)
-    res = tune(model, args.speed, rules, k_max=args.k_max, U_range=U_range)
+    res = tune(model, args.speed, rules, k_max=args.k_max, U_range=U_range, loop=loop)
     print("\n".join(ultimate_lines(res.ultimate, reference_name)))
     print(tuning_table(res, reference_name))
     if res.ultimate.singular_gain is not None:
@@ -148,6 +155,8 @@ def run(args) -> int:
         row["full_law_stable"] = r.full_law_stable
         rows.append(row)
     data = dict(command="tune", file=args.file, U_m_s=args.speed, ultimate=res.ultimate, rows=rows)
+    if loop is not None:
+        data.update(loop=model.loops[loop].name, loop_number=loop + 1)
     run.out.add_text(run.outputs.get("json"), json_text(data))
     run.out.add_text(run.outputs.get("csv"), csv_text(rows))
     report(run.out.commit())
