@@ -140,9 +140,15 @@ def test_locus_loop_names_the_loops_and_crosses_at_the_gain_margin(loop, index):
 @pytest.mark.parametrize(
     "args, words",
     [
-        (["locus", "two.toml", "--speed", "60"], "2 loops (1 = dp, 2 = aoa); choose one"),
-        (["locus", "two.toml", "--speed", "60", "--loop", "3"], "from 1 to 2 (1 = dp, 2 = aoa)"),
-        (["locus", "two.toml", "--speed", "60", "--loop", "0"], "from 1 to 2"),
+        (
+            ["locus", "two.toml", "--speed", "60"],
+            "has 2 loops ['dp', 'aoa']: choose one with --loop NAME or --loop 1..2",
+        ),
+        (
+            ["locus", "two.toml", "--speed", "60", "--loop", "3"],
+            "from its loops ['dp', 'aoa'] (numbered 1..2)",
+        ),
+        (["locus", "two.toml", "--speed", "60", "--loop", "0"], "(numbered 1..2)"),
         (["tune", "two.toml", "--loop", "vane"], "is not a loop of"),
         (["tune", "--loop", "1"], "the reference section has one loop"),
     ],

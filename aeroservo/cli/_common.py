@@ -502,13 +502,14 @@ def choose_loop(model, text, header, what="a root locus") -> int:
     loops = tuple(getattr(model, "loops", ()) or ())
     if not loops:
         raise ValueError(f"{header}: {what} needs a controller; the file has none")
-    listing = ", ".join(f"{i + 1} = {clean(lp.name)}" for i, lp in enumerate(loops))
     names = [lp.name for lp in loops]
+    listing = f"{names} (numbered 1..{len(loops)})"
     if text is None:
         if len(loops) == 1:
             return 0
         raise ValueError(
-            f"{header}: {len(loops)} loops ({listing}); choose one with --loop NAME|INDEX"
+            f"{header} has {len(loops)} loops {names}: choose one with --loop NAME "
+            f"or --loop 1..{len(loops)}"
         )
     if text in names:
         return names.index(text)
@@ -516,5 +517,5 @@ def choose_loop(model, text, header, what="a root locus") -> int:
         return int(text) - 1
     raise ValueError(
         f"--loop {clean(repr(text))} is not a loop of {header}; choose a name or a number "
-        f"from 1 to {len(loops)} ({listing})"
+        f"from its loops {listing}"
     )
