@@ -68,7 +68,8 @@ def _match(Wa, Wb, la, lb):
     is then in doubt).  Returns ``perm`` (c, n), the MAC of each matched pair (c, n) and
     whether the best match was a permutation (c,).
     """
-    G = np.matmul(np.swapaxes(Wa.conj(), 1, 2), Wb)
+    # contiguous operands: numpy's matmul of a strided complex view skips BLAS (3x slower)
+    G = np.matmul(np.ascontiguousarray(np.swapaxes(Wa, 1, 2)).conj(), np.ascontiguousarray(Wb))
     mac = G.real**2 + G.imag**2  # (c, n, n)
     sa, sb = np.abs(la), np.abs(lb)
     # clearly complex: |Im λ| > 2e-8 |λ|; +1 / -1 by the sign of Im λ, else 0
