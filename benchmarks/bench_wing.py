@@ -1,11 +1,13 @@
 """Benchmark: a wing's stability sweep against its LAPACK floor, by the number of states.
 
-The Goland wing (docs/wing.md §6) with 3 + 2 modes, the Jones wake (2 lag states per strip)
-and ``n`` Gauss strips, with and without a Δp-controlled flap: the time of one
-``stability`` sweep (continuation: batched eigenpairs, MAC tracking, subdivision, Newton
-refinement) as a multiple of the floor, one stacked ``numpy.linalg.eig`` with vectors of
-``E⁻¹A`` at the speeds the sweep evaluated (its grid and subdivisions), and the time to build
-the model's pencil (five descriptor evaluations, strip by strip).
+The Goland wing (docs/wing.md §6) with 5 beam modes (``elements`` finite elements), the Jones
+wake (2 lag states per strip) and ``strips`` Gauss strips, with and without a Δp-controlled
+flap: the time of one ``stability`` sweep (continuation: batched eigenpairs, MAC tracking,
+subdivision, Newton refinement) as a multiple of the floor, one stacked ``numpy.linalg.eig``
+with vectors of ``E⁻¹A`` at the speeds the sweep evaluated (its grid and subdivisions;
+``eigs`` of them against the ``grid`` of 60).  Run it with one BLAS thread
+(``OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1``): on shared cores, BLAS threads competing
+for busy cores dominate the timings otherwise.
 
     python benchmarks/bench_wing.py [--quick]
 """
@@ -14,7 +16,6 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 import warnings
 
 import numpy as np
@@ -29,40 +30,45 @@ from aeroservo.model.aerodynamics import JONES  # noqa: E402
 from aeroservo.model.controllers import PressureDifference  # noqa: E402
 from aeroservo.model.section import Flap  # noqa: E402
 from aeroservo.model.shapes import cubic_flap  # noqa: E402
-from aeroservo.model.strips import FlapSegment, SpanTable, uniform_modes  # noqa: E402
+from aeroservo.model.strips import FlapSegment, SpanTable  # noqa: E402
 from aeroservo.model.wing import SpanController, WingModel  # noqa: E402
 
 GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
 B = 0.9144
+N_GRID = 60
 
 
-def models(n_strips):
+def models(n_strips, n_elements=20):
+    """The plain Goland wing (5 beam modes of ``n_elements`` elements) and the Δp-flap one."""
     flap = Flap.from_mass_distribution(
         cubic_flap(0.6, 1.0), B, 2 * np.pi * 100, Flap.linear_density(1.5, B, 0.6, 1.0, 1.0)
     )
-    base = WingModel(GOLAND, uniform_modes(GOLAND, 3, 2), indicial=JONES, n_strips=n_strips)
+    base = WingModel.from_beam(
+        GOLAND, n_modes=5, n_elements=n_elements, indicial=JONES, n_strips=n_strips
+    )
     seg = FlapSegment(2.298, 3.798, flap)
     ctrl = SpanController(PressureDifference(-1.0, -0.8), 3.048)
     return {"plain": base, "dp flap": base.replace(flaps=(seg,), controllers=(ctrl,))}
 
 
 def main(quick=False):
-    counts = (2, 4, 8) if quick else (2, 4, 8, 12, 16, 24)
-    print(f"{'model':<8} {'strips':>6} {'states':>6} {'pencil [ms]':>11} {'sweep [ms]':>10} "
-          f"{'eig [ms]':>9} {'ratio':>6} {'evals':>6}")  # fmt: skip
-    for ns in counts:
-        for name, m in models(ns).items():
-            t0 = time.perf_counter()
-            m.pencil  # noqa: B018
-            t_pencil = time.perf_counter() - t0
+    cases = ((8, 20), (24, 20)) if quick else ((8, 20), (24, 20), (48, 20), (48, 40), (96, 20))
+    print(f"{'model':<8} {'states':>6} {'strips':>6} {'elements':>8} {'sweep [s]':>9} "
+          f"{'floor [s]':>9} {'ratio':>6} {'eigs':>5} {'grid':>5}")  # fmt: skip
+    for ns, ne in cases:
+        for name, m in models(ns, ne).items():
+            if name != "plain" and ns > 24:
+                continue
+            m.pencil  # noqa: B018  (built once, not timed)
+            rep = 2 if m.n_states < 100 else 1
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                t, res = best_of(lambda m=m: stability(m, (20, 400), 60), repeat=2)
+                t, res = best_of(lambda m=m: stability(m, (20, 400), N_GRID), repeat=rep)
             E, A = m.pencil(np.asarray(res.U, dtype=float))[:2]
             M = np.linalg.solve(E, A)
-            f = best_of(lambda M=M: np.linalg.eig(M), repeat=3)[0]
-            print(f"{name:<8} {ns:>6} {m.n_states:>6} {1e3 * t_pencil:>11.1f} {1e3 * t:>10.1f} "
-                  f"{1e3 * f:>9.1f} {t / f:>6.2f} {res.U.size:>6}")  # fmt: skip
+            f = best_of(lambda M=M: np.linalg.eig(M), repeat=rep + 1)[0]
+            print(f"{name:<8} {m.n_states:>6} {ns:>6} {ne:>8} {t:>9.2f} {f:>9.2f} "
+                  f"{t / f:>6.2f} {res.evaluations:>5} {N_GRID:>5}")  # fmt: skip
 
 
 if __name__ == "__main__":
