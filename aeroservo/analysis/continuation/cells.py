@@ -68,8 +68,11 @@ def _match(Wa, Wb, la, lb):
     is then in doubt).  Returns ``perm`` (c, n), the MAC of each matched pair (c, n) and
     whether the best match was a permutation (c,).
     """
-    # contiguous operands: numpy's matmul of a strided complex view skips BLAS (3x slower)
-    G = np.matmul(np.ascontiguousarray(np.swapaxes(Wa, 1, 2)).conj(), np.ascontiguousarray(Wb))
+    # contiguous operands (a strided complex view can take numpy's slow non-BLAS loop),
+    # the conjugate transpose written in one pass
+    Wh = np.empty((Wa.shape[0], Wa.shape[2], Wa.shape[1]), dtype=Wa.dtype)
+    np.conjugate(np.swapaxes(Wa, 1, 2), out=Wh)
+    G = np.matmul(Wh, np.ascontiguousarray(Wb))
     mac = G.real**2 + G.imag**2  # (c, n, n)
     sa, sb = np.abs(la), np.abs(lb)
     # clearly complex: |Im λ| > 2e-8 |λ|; +1 / -1 by the sign of Im λ, else 0
