@@ -7,8 +7,9 @@ The blade's beam (:mod:`aeroservo.model.beam`) is reduced to its lowest non-rota
 
 exact in Ω (a polynomial of degree 2, like the section's Laurent polynomial in U0). The
 modal damping ratio ζ is the structural damping (for example 0.477465 % of the NREL 5-MW
-blade). The aerodynamic strips at ``W = Ω r`` are not part of this model yet
-(docs/rotor.md §4): this is the blade in vacuum, the structural Campbell diagram.
+blade). This is the blade in vacuum, the structural Campbell diagram; :class:`RotorAeroModel`
+adds the wing's strips at the local speed ``W = sqrt((Ω x)² + (V (1 - a))²)`` (docs/rotor.md
+§4, (R9)).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 
 from .._checks import check_int, check_nonnegative, check_real, check_scalar
 from .beam import BeamTable, beam_modes, ordinal
-from .interface import ModelBase
+from .interface import DescriptorPencil, ModelBase
 from .wing import WingModel
 
 __all__ = ["RotorModel", "BladeData", "RotorAeroModel", "rotor_aero_model"]
@@ -284,14 +285,18 @@ class BladeData:
 
 
 class _AtRadius:
-    """A strip's section model whose signal rows are taken at the local speed ``Ω x``: the
-    wing's rows at "speed" Ω become the rotor strip's at ``W = Ω x`` (docs/rotor.md (R9))."""
+    """A strip's section model whose signal rows are taken at the local speed ``W(Ω, x)``:
+    the wing's rows at "speed" Ω become the rotor strip's at ``W`` (docs/rotor.md (R9))."""
 
-    def __init__(self, model, radius):
-        self._model, self._radius = model, float(radius)
+    def __init__(self, model, radius, axial=0.0):
+        self._model, self._radius, self._axial = model, float(radius), float(axial)
+
+    def speed(self, Omega):
+        """``W = sqrt((Ω x)² + (V (1 - a))²)`` [m/s] at rotor speeds ``Omega``."""
+        return np.hypot(np.asarray(Omega, dtype=float) * self._radius, self._axial)
 
     def rows(self, U):
-        return self._model.rows(np.asarray(U, dtype=float) * self._radius)
+        return self._model.rows(self.speed(U))
 
     def __getattr__(self, name):
         return getattr(self._model, name)
@@ -299,17 +304,34 @@ class _AtRadius:
 
 @dataclass(frozen=True)
 class RotorAeroModel(WingModel):
-    """A rotating blade in still air: the wing's strips at ``W = Ω x`` on the beam's modes,
-    with the centrifugal stiffness, ``E(Ω) ẋ = A(Ω) x + B(Ω) u`` (docs/rotor.md §4).
+    """A rotating blade: the wing's strips at the local speed ``W = sqrt((Ω x)² + (V(1-a))²)``
+    on the beam's modes, with the centrifugal stiffness, ``E(Ω) ẋ = A(Ω) x + B(Ω) u``
+    (docs/rotor.md §4, (R9)).
 
     Built by :func:`rotor_aero_model`; the fields are :class:`~aeroservo.model.wing.WingModel`'s
-    and ``hub_radius`` [m], ``centrifugal`` (``Φᵀ K2 Φ``, per Ω², of the modes) and
-    ``rated_speed`` [rad/s].
+    and ``hub_radius`` [m], ``centrifugal`` (``Φᵀ K2 Φ``, per Ω², of the modes),
+    ``rated_speed`` [rad/s], ``wind`` ``V`` [m/s] (>= 0, default 0: still air), ``induction``
+    ``a`` (the axial induction factor, the same at every radius, in [0, 1); default 0) and
+    ``pitch`` [rad] (only in :meth:`angle_of_attack`). With ``V (1 - a) > 0`` the descriptor
+    is no longer a polynomial in Ω and :attr:`pencil` evaluates it directly.
     """
 
     hub_radius: float = 0.0
     centrifugal: np.ndarray | None = None
     rated_speed: float | None = None
+    wind: float = 0.0
+    induction: float = 0.0
+    pitch: float = 0.0
+
+    def __post_init__(self):
+        super().__post_init__()
+        V = check_nonnegative("wind", check_scalar("wind", self.wind))
+        a = check_scalar("induction", self.induction)
+        if not 0.0 <= a < 1.0:
+            raise ValueError(f"induction must be in [0, 1), got {self.induction!r}")
+        pitch = check_scalar("pitch", self.pitch)
+        for name, v in (("wind", V), ("induction", a), ("pitch", pitch)):
+            object.__setattr__(self, name, float(v))
 
     parameter = "Omega"
     parameter_unit = "rad/s"
@@ -317,7 +339,57 @@ class RotorAeroModel(WingModel):
     @property
     def label(self) -> str:
         """The model's name (default ``'blade in still air'``)."""
-        return self.name or "blade in still air"
+        if self.name:
+            return self.name
+        return "blade in still air" if self.wind == 0 else f"blade in wind {self.wind:g} m/s"
+
+    @property
+    def axial_speed(self) -> float:
+        """The axial flow through the rotor plane ``V (1 - a)`` [m/s]."""
+        return self.wind * (1.0 - self.induction)
+
+    def local_speed(self, Omega, r):
+        """The strips' relative speed ``W = sqrt((Ω x)² + (V (1 - a))²)`` [m/s] (R9).
+
+        Parameters
+        ----------
+        Omega : float or array_like
+            Rotor speed [rad/s].
+        r : float or array_like
+            Span stations [m] (root at 0), broadcast against ``Omega``.
+        """
+        return np.hypot(np.asarray(Omega, dtype=float) * self.radius(r), self.axial_speed)
+
+    def inflow_angle(self, Omega, r):
+        """The inflow angle ``φ = atan(V (1 - a) / (Ω x))`` [rad] from the rotor plane (R9).
+
+        Parameters
+        ----------
+        Omega, r : float or array_like
+            As :meth:`local_speed`.
+        """
+        return np.arctan2(self.axial_speed, np.asarray(Omega, dtype=float) * self.radius(r))
+
+    def angle_of_attack(self, Omega, r):
+        """The steady angle of attack ``φ - (twist + pitch)`` [rad] of the strips (R9): the
+        linear model about the unloaded blade does not use it (docs/rotor.md §4).
+
+        Parameters
+        ----------
+        Omega, r : float or array_like
+            As :meth:`local_speed`.
+        """
+        twist = np.interp(np.asarray(r, dtype=float), self.table.r, self.table.twist)
+        return self.inflow_angle(Omega, r) - twist - self.pitch
+
+    @cached_property
+    def pencil(self):
+        """The descriptor's Laurent polynomial in Ω in still air (as the wing's in ``U0``);
+        with wind the descriptor itself (:class:`~aeroservo.model.interface.DescriptorPencil`),
+        because ``W`` is not polynomial in Ω."""
+        if self.axial_speed == 0:
+            return WingModel.pencil.func(self)
+        return DescriptorPencil(self)
 
     @property
     def tip_radius(self) -> float:
@@ -349,7 +421,8 @@ class RotorAeroModel(WingModel):
     @cached_property
     def _strip_models(self):
         base = super()._strip_models
-        return tuple(_AtRadius(m, self.radius(x)) for m, x in zip(base, self.strips.r))
+        V = self.axial_speed
+        return tuple(_AtRadius(m, self.radius(x), V) for m, x in zip(base, self.strips.r))
 
     @cached_property
     def _wake_half_chords(self):
@@ -362,9 +435,12 @@ class RotorAeroModel(WingModel):
         return b + extra
 
     def _sensor_row(self, i, U):
-        return super()._sensor_row(
-            i, np.asarray(U, dtype=float) * self.radius(self.controllers[i].r)
-        )
+        return super()._sensor_row(i, self.local_speed(U, self.controllers[i].r))
+
+    @cached_property
+    def _wake_radii(self):
+        rs = list(self.strips.r) + [self.controllers[i].r for i in self._wake_sensors]
+        return self.radius(np.array(rs, dtype=float))
 
     @cached_property
     def _U_ref(self):
@@ -386,6 +462,16 @@ class RotorAeroModel(WingModel):
         if np.any(Om <= 0):
             raise ValueError(f"rotor speeds Omega must be > 0 rad/s with aerodynamics, got {U!r}")
         E, A, B = super().descriptor(Om)
+        nzs = self.indicial.n
+        if nzs and self.axial_speed > 0:
+            # the wake rates W/b: the wing's rows are at Ω x/b (docs/rotor.md (R9))
+            x = self._wake_radii
+            f = self.local_speed(Om[:, None], x - self.hub_radius) / (Om[:, None] * x)
+            i0 = 2 * self.nq
+            for s, fs in enumerate(f.T):
+                iz = slice(i0 + s * nzs, i0 + (s + 1) * nzs)
+                A[:, iz] *= fs[:, None, None]
+                B[:, iz] *= fs[:, None, None]
         if self.centrifugal is not None:
             nm, nq = self.nm, self.nq
             A[:, :nm, nq : nq + nm] -= Om[:, None, None] ** 2 * self.centrifugal[None]
@@ -397,11 +483,11 @@ class RotorAeroModel(WingModel):
 
     def _strip_loads(self, sm, U, s, lift):
         if isinstance(sm, _AtRadius):
-            U = U * sm._radius
+            U = float(sm.speed(U))
         return super()._strip_loads(sm, U, s, lift)
 
     def _sensor_vector(self, c, U, s, lift):
-        return super()._sensor_vector(c, U * float(self.radius(c.r)), s, lift)
+        return super()._sensor_vector(c, float(self.local_speed(U, c.r)), s, lift)
 
     def frequency_matrix(self, U, s, lift=None):
         """The dynamic matrix ``D(s; Ω)``: the wing's (docs/wing.md (W.13)) with each strip
@@ -445,7 +531,8 @@ def rotor_aero_model(
     rated_speed : float, optional
         Rated speed [rad/s].
     **kw
-        The other fields of :class:`~aeroservo.model.wing.WingModel` (``rho``, ``indicial``,
+        ``wind`` [m/s] and ``induction`` (:class:`RotorAeroModel`, default still air) and the
+        other fields of :class:`~aeroservo.model.wing.WingModel` (``rho``, ``indicial``,
         ``flaps``, ``controllers``, ``n_strips``, ...).
 
     Returns
@@ -468,5 +555,6 @@ def rotor_aero_model(
         hub_radius=table.hub_radius,
         centrifugal=rm._reduced[0],
         rated_speed=rm.rated_speed,
+        pitch=rm.pitch,
         **kw,
     )
