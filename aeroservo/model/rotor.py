@@ -512,11 +512,11 @@ class RotorAeroModel(WingModel):
 def rotor_aero_model(
     table, n_modes=6, n_elements=40, pitch=0.0, edgewise=None, damping=0.0, rated_speed=None, **kw
 ):
-    """A rotating blade in still air with the wing's strip aerodynamics (docs/rotor.md §4).
+    """A rotating blade in still air or in wind with the wing's strips (docs/rotor.md §4).
 
     The beam's non-rotating modes (flap ``w`` and twist ``θ`` carry the strips' loads, the
     edgewise motion none: no drag in still air), their centrifugal stiffness ``Φᵀ K2 Φ`` and
-    structural damping, and strips at the local speed ``W = Ω x``, no induction.
+    structural damping, and strips at the local speed ``W`` of (R9).
 
     Parameters
     ----------

@@ -107,11 +107,16 @@ def plot_campbell(result, ax=None, per_rev=None, hz=True, damping=True):
         for k, name in enumerate(result.names):
             col = _colour(name)
             ls = _LINESTYLES[(_order(name) - 1) % 4]
-            axes[0].plot(
-                x, result.frequencies[:, k] * scale, color=col, ls=ls, marker=".", ms=4, label=name
-            )
+            mk = "os^D"[(_order(name) - 1) % 4]  # the order by marker too: dense points hide ls
+            kw = dict(color=col, ls=ls, marker=mk, ms=2.5, mfc="none", mew=0.7, label=name)
+            axes[0].plot(x, result.frequencies[:, k] * scale, **kw)
             if two:
-                axes[1].plot(x, 100 * zeta[:, k], color=col, ls=ls, marker=".", ms=4, label=name)
+                axes[1].plot(x, 100 * zeta[:, k], **kw)
+        for o in getattr(result, "onsets", ()) or ():
+            xo = o["Omega"] * 30 / np.pi if hz else o["Omega"]
+            axes[0].plot(xo, o["frequency"] * scale, "k*", ms=9, zorder=5)
+            if two:
+                axes[1].plot(xo, 0.0, "k*", ms=9, zorder=5)
         top = np.nanmax(result.frequencies) * scale * 1.05
         for p in result.per_rev if per_rev is None else per_rev:
             axes[0].plot(x, p * Om * scale, color="0.55", lw=0.8, ls=":")
