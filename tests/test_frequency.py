@@ -240,11 +240,14 @@ def test_frequency_flutter_of_a_wing_through_its_frequency_matrix():
     """A wing has no fixed-k form: frequency_flutter solves its own frequency_matrix from
     its sweep's starts.  Second routes: the wing's exact_flutter (a secant on its neutral
     eigenvalue, docs/wing.md (W.13)) and its closed-form divergence speed."""
-    from aeroservo.model.strips import SpanTable, uniform_modes
+    from aeroservo.model.beam import BeamTable
+    from aeroservo.model.strips import uniform_modes
     from aeroservo.model.wing import WingModel
 
     # Patil, Hodges and Cesnik's (2001) HALE wing, as in tests/test_wing.py
-    hale = SpanTable.uniform(16.0, 1.0, 0.5, 0.5, 0.75, 0.1, 2e4, 1e4)
+    hale = BeamTable.uniform(
+        16.0, chord=1.0, x_ea=0.5, x_cg=0.5, mass=0.75, I_ea=0.1, EI_flap=2e4, GJ=1e4
+    )
     w = WingModel(hale, uniform_modes(hale, 4, 2), rho=0.0889, indicial=JONES, n_strips=8)
     res = frequency_flutter(w, U_range=(5.0, 60.0))
     r = stability(w, (5.0, 60.0), 40)

@@ -16,11 +16,16 @@ import pytest
 
 from aeroservo.analysis.stability import eigenvalues, stability
 from aeroservo.model.aerodynamics import JONES
-from aeroservo.model.strips import SpanTable, uniform_modes
+from aeroservo.model.beam import BeamTable
+from aeroservo.model.strips import uniform_modes
 from aeroservo.model.wing import WingModel
 
-GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
-HALE = SpanTable.uniform(16.0, 1.0, 0.5, 0.5, 0.75, 0.1, 2e4, 1e4)
+GOLAND = BeamTable.uniform(
+    6.096, chord=1.8288, x_ea=0.33, x_cg=0.43, mass=35.71, I_ea=8.64, EI_flap=9.77e6, GJ=0.987e6
+)
+HALE = BeamTable.uniform(
+    16.0, chord=1.0, x_ea=0.5, x_cg=0.5, mass=0.75, I_ea=0.1, EI_flap=2e4, GJ=1e4
+)
 
 
 @pytest.fixture(scope="module")

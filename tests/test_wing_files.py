@@ -16,10 +16,13 @@ from aeroservo.analysis.stability import stability
 from aeroservo.errors import SectionFileError
 from aeroservo.files.wing import load_wing, loads_wing, wing_example_path, wing_examples
 from aeroservo.model.aerodynamics import JONES
-from aeroservo.model.strips import SpanTable, uniform_modes
+from aeroservo.model.beam import BeamTable
+from aeroservo.model.strips import uniform_modes
 from aeroservo.model.wing import WingModel
 
-GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
+GOLAND = BeamTable.uniform(
+    6.096, chord=1.8288, x_ea=0.33, x_cg=0.43, mass=35.71, I_ea=8.64, EI_flap=9.77e6, GJ=0.987e6
+)
 
 UNIFORM = """
 name = "w"
@@ -84,7 +87,7 @@ def test_controlled_example_divergence_is_the_sweeps():
         (("n_torsion = 2", "n_torsion = -1"), r"<string>:\d+: \[modes\] n_torsion = -1: must be"),
         (("[strips]\nn = 4", '[strips]\nn = 4\nrule = "simpson"'), r"\[strips\] rule"),
         (("mass_kg_m = 35.71", "mass_kg_m = -35.71"), r"\[wing\] mass_kg_m"),
-        (("x_ea = 0.33", "x_ea = 1.33"), r"\[wing\] x_ea"),
+        (("x_ea = 0.33", "x_ea = 2.33"), r"\[wing\] x_ea"),
         (("[aerodynamics]", "[aerodynamix]"), r"unknown table"),
         (("length_m = 6.096\n", ""), r"\[wing\] length_m: missing"),
     ],

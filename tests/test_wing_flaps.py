@@ -15,13 +15,16 @@ import pytest
 
 from aeroservo.analysis.stability import eigenvalues, stability
 from aeroservo.model.aerodynamics import JONES
+from aeroservo.model.beam import BeamTable
 from aeroservo.model.controllers import AngleOfAttack, HeavePD, PressureDifference
 from aeroservo.model.section import Flap, Flaps
 from aeroservo.model.shapes import cubic_flap, hinged_flap
-from aeroservo.model.strips import FlapSegment, SpanTable, uniform_modes
+from aeroservo.model.strips import FlapSegment, uniform_modes
 from aeroservo.model.wing import SpanController, WingModel
 
-GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
+GOLAND = BeamTable.uniform(
+    6.096, chord=1.8288, x_ea=0.33, x_cg=0.43, mass=35.71, I_ea=8.64, EI_flap=9.77e6, GJ=0.987e6
+)
 B = 0.9144
 FLAP = Flap.from_mass_distribution(
     cubic_flap(0.6, 1.0), B, 2 * np.pi * 100, Flap.linear_density(1.5, B, 0.6, 1.0, 1.0)

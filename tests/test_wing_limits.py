@@ -11,11 +11,12 @@ import pytest
 
 from aeroservo.analysis.stability import eigenvalues, stability
 from aeroservo.model.aerodynamics import JONES, RISO_B1_18
+from aeroservo.model.beam import BeamTable
 from aeroservo.model.controllers import PressureDifference
 from aeroservo.model.descriptor import Model
 from aeroservo.model.section import Flap, Section
 from aeroservo.model.shapes import cubic_flap
-from aeroservo.model.strips import FlapSegment, ModalBasis, SpanTable, uniform_modes
+from aeroservo.model.strips import FlapSegment, ModalBasis, uniform_modes
 from aeroservo.model.wing import SpanController, WingModel
 
 B, EA, CG, M, I_EA = 0.9144, -0.34, -0.14, 35.71, 8.64
@@ -35,7 +36,9 @@ def test_one_strip_rigid_modes_is_the_section():
     flap = Flap(cubic_flap(0.6, 1.0), 150.0, 0.02, 0.3, 0.2, 0.01)
     ctrl = PressureDifference(0.4, 0.2)
     ref = Model(sec, flap, RISO_B1_18, ctrl, t_half=0.002)
-    table = SpanTable.uniform(L, 2 * B, (1 + EA) / 2, (1 + CG) / 2, M, I_EA, 1e6, 1e6)
+    table = BeamTable.uniform(
+        L, chord=2 * B, x_ea=(1 + EA) / 2, x_cg=(1 + CG) / 2, mass=M, I_ea=I_EA, EI_flap=1e6, GJ=1e6
+    )
     r = np.array([0.0, L])
     ms, _, ks, _ = ref.structure
     modes = ModalBasis(
@@ -70,7 +73,16 @@ def test_uniform_wing_one_shape_is_the_typical_section():
     # Bending and torsion of one spanwise shape f(r) (the first clamped-free bending shape):
     # every modal integral is I_ff = Σ Δr f² times the section's, so the wing's flutter and
     # divergence are those of the typical section with the modal-weighted stiffnesses.
-    table = SpanTable.uniform(6.096, 2 * B, (1 + EA) / 2, (1 + CG) / 2, M, I_EA, 9.77e6, 0.987e6)
+    table = BeamTable.uniform(
+        6.096,
+        chord=2 * B,
+        x_ea=(1 + EA) / 2,
+        x_cg=(1 + CG) / 2,
+        mass=M,
+        I_ea=I_EA,
+        EI_flap=9.77e6,
+        GJ=0.987e6,
+    )
     f = uniform_modes(table, 1, 0)
     wing0 = WingModel(table, f, indicial=JONES, n_strips=12)
     wf = f.at(wing0.strips.r)[0][:, 0]
@@ -101,7 +113,16 @@ def test_span_shapes_and_bad_input():
     # span_shapes at the strip centres is T_s q (the strips' own heave and pitch rows).
     from aeroservo.model.strips import FlapSegment as Seg
 
-    table = SpanTable.uniform(6.096, 2 * B, (1 + EA) / 2, (1 + CG) / 2, M, I_EA, 9.77e6, 0.987e6)
+    table = BeamTable.uniform(
+        6.096,
+        chord=2 * B,
+        x_ea=(1 + EA) / 2,
+        x_cg=(1 + CG) / 2,
+        mass=M,
+        I_ea=I_EA,
+        EI_flap=9.77e6,
+        GJ=0.987e6,
+    )
     flap = Flap(cubic_flap(0.6, 1.0), 150.0, 0.02, 0.3, 0.2, 0.01)
     w = WingModel(table, uniform_modes(table, 2, 2), flaps=(Seg(2.0, 3.0, flap),), n_strips=6)
     x = np.random.default_rng(1).normal(size=w.n_states)
@@ -113,13 +134,42 @@ def test_span_shapes_and_bad_input():
         assert sh["theta"][s] == pytest.approx(T[1] @ q, rel=1e-12)
     inside = w.strips.segment >= 0
     assert np.all(sh["flap_te"][~inside] == 0) and np.all(sh["flap_te"][inside] != 0)
-    with pytest.raises(ValueError, match="r="):
-        SpanTable([0.0, 2.0, 1.0], 1.0, 0.3, 0.4, 1.0, 1.0, 1.0, 1.0)
+    with pytest.raises(ValueError, match="r must be strictly increasing"):
+        BeamTable([0.0, 2.0, 1.0], 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.3, 0.4)
     with pytest.raises(ValueError, match="x_cg"):
-        SpanTable.uniform(2.0, 1.0, 0.3, 1.2, 1.0, 1.0, 1.0, 1.0)
+        BeamTable.uniform(
+            2.0, chord=1.0, x_ea=0.3, x_cg=2.5, mass=1.0, I_ea=9.0, EI_flap=1.0, GJ=1.0
+        )
+    shifted = BeamTable(table.r + 1.0, *(getattr(table, c) for c in ("chord", "twist", "mass")),
+                        table.I_ea, table.EI_flap, table.GJ, table.x_ea, table.x_cg)  # fmt: skip
+    with pytest.raises(ValueError, match=r"table.r\[0\]=1.0 must be 0"):
+        WingModel(shifted, uniform_modes(shifted, 1, 1))
     with pytest.raises(TypeError, match="modes must be a ModalBasis"):
         WingModel(table, "two modes")
     with pytest.raises(ValueError, match="rule="):
         WingModel(table, uniform_modes(table, 1, 1), rule="simpson")
     with pytest.raises(ValueError, match="x must be a state vector"):
         w.span_shapes(np.zeros(3))
+
+
+def test_table_at_and_is_uniform():
+    # at() is linear interpolation: halfway between two stations every column is their mean.
+    t = BeamTable([0.0, 2.0], [2.0, 1.0], [0.0, 0.1], [4.0, 2.0], [3.0, 1.0], [2e4, 1e4],
+                  [1e4, 5e3], [0.3, 0.4], [0.4, 0.5], EI_edge=[5e4, 3e4])  # fmt: skip
+    mid = t.at(1.0)
+    assert set(mid) == {
+        "chord",
+        "twist",
+        "mass",
+        "I_ea",
+        "EI_flap",
+        "GJ",
+        "x_ea",
+        "x_cg",
+        "EI_edge",
+    }
+    for c, v in mid.items():
+        assert v[0] == pytest.approx(np.mean(getattr(t, c)), rel=1e-15)
+    assert t.length == 2.0 and not t.is_uniform()
+    u = BeamTable.uniform(2.0, chord=1.0, mass=1.0, I_ea=1.0, EI_flap=1.0, GJ=1.0, twist=0.1)
+    assert u.is_uniform() and u.at([0.0, 2.0])["twist"].tolist() == [0.1, 0.1]

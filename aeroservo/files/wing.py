@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SectionFileError
-from ..model.strips import STRIP_RULES, FlapSegment, SpanTable, uniform_modes
+from ..model.beam import BeamTable, beam_modes
+from ..model.strips import STRIP_RULES, FlapSegment, ModalBasis, uniform_modes
 from ..model.wing import SpanController, WingModel, local_section
 from ._flaps import _read_flap_terms
 from ._source import NONNEG, POS, Src, Table, file_name, wrap
@@ -129,7 +130,7 @@ def _read_csv(t, key, base):
 
 
 def _read_table(t, base):
-    """The wing's :class:`SpanTable` from ``[wing]``: uniform, inline or CSV."""
+    """The wing's :class:`BeamTable` from ``[wing]``: uniform, inline or CSV."""
     csv_file = t.has("table") and isinstance(t.data["table"], str)
     inline = None if csv_file else t.sub("table")
     keys = [c for c, _ in COLUMNS if c != "r_m"]
@@ -145,13 +146,17 @@ def _read_table(t, base):
         vals = {c: t.number(c, required=True, what=c) for c in keys}
         kw = {f: vals[c] for c, f in COLUMNS[1:]}
         km = {f: c for c, f in COLUMNS}
-        return wrap(t, km | {"length": "length_m"}, SpanTable.uniform, L, **kw)
+        return wrap(t, km | {"length": "length_m"}, BeamTable.uniform, L, **kw)
     n = len(cols["r_m"])
     for c, _ in COLUMNS:
         if len(cols[c]) != n:
             raise where.err(c, f"must hold {n} values, one per station (as r_m)")
     km = {f: c for c, f in COLUMNS}
-    return wrap(where, km, SpanTable, **{f: np.array(cols[c]) for c, f in COLUMNS})
+    if n and cols["r_m"][0] != 0.0:
+        msg = f"r_m[0] = {cols['r_m'][0]:g} must be 0 (the wing's clamped root)"
+        raise where.err("r_m", msg, has_value="r_m" in where.data)
+    twist = np.zeros(n)
+    return wrap(where, km, BeamTable, twist=twist, **{f: np.array(cols[c]) for c, f in COLUMNS})
 
 
 def _read_modes(t, table):
@@ -171,17 +176,10 @@ def _read_modes(t, table):
         return wrap(
             t, {"n_bending": "n_bending", "n_torsion": "n_torsion"}, uniform_modes, table, nb, nt
         )
-    from ..model.beam import BeamTable, beam_modes
-    from ..model.strips import ModalBasis
-
     n_modes = t.integer("n_modes", 6, minimum=1)
     n_el = t.integer("n_elements", 40, minimum=1)
     t.finish(("method", "n_modes", "n_elements"), 'method = "beam"')
-    bt = BeamTable(
-        table.r, table.chord, table.twist, table.mass, table.I_ea,
-        table.EI_flap, table.GJ, table.x_ea, table.x_cg,
-    )  # fmt: skip
-    return ModalBasis.from_beam_modes(beam_modes(bt, n_elements=n_el, n_modes=n_modes))
+    return ModalBasis.from_beam_modes(beam_modes(table, n_elements=n_el, n_modes=n_modes))
 
 
 def _read_segments(src, data, table, rho):

@@ -165,6 +165,26 @@ class BeamTable:
         """A new table with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)
 
+    def _columns(self) -> tuple:
+        return tuple(
+            c for c in _REQUIRED[1:] + ("EI_edge", "I_edge") if getattr(self, c) is not None
+        )
+
+    def at(self, r) -> dict:
+        """Every column interpolated linearly at stations ``r`` (dict of arrays).
+
+        Parameters
+        ----------
+        r : array_like
+            Span stations [m].
+        """
+        r = np.atleast_1d(np.asarray(r, dtype=float))
+        return {c: np.interp(r, self.r, getattr(self, c)) for c in self._columns()}
+
+    def is_uniform(self) -> bool:
+        """Whether every column but the twist is the same at every station."""
+        return all(np.ptp(getattr(self, c)) == 0 for c in self._columns() if c != "twist")
+
     @classmethod
     def uniform(
         cls,

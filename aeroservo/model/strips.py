@@ -1,8 +1,8 @@
-"""Spanwise description of a wing: table, modal basis, flap segments, strips (docs/wing.md §1-§3).
+"""Spanwise description of a wing: modal basis, flap segments, strips (docs/wing.md §1-§3).
 
-A straight cantilever along ``r`` (root ``r = 0``, tip ``r = L``): at each station the chord,
-the chordwise elastic axis and centre of gravity (fractions of the chord from the leading
-edge), the mass and the torsional inertia about the elastic axis per length.  The structure
+A straight cantilever along ``r`` (root ``r = 0``, tip ``r = L``) whose stations (chord,
+chordwise elastic axis and centre of gravity, mass and torsional inertia per length) are a
+:class:`~aeroservo.model.beam.BeamTable`.  The structure
 enters through a :class:`ModalBasis` (shapes of bending ``w`` and twist ``θ`` along the span,
 generalized mass and stiffness), given directly or built by :func:`uniform_modes`
 (closed-form clamped-free modes of a uniform beam, a Rayleigh-Ritz basis).  The strips are
@@ -20,10 +20,10 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 from .._checks import check_int, check_nonnegative, check_positive, check_scalar
+from .beam import BeamTable
 from .section import Flap, Flaps
 
 __all__ = [
-    "SpanTable",
     "ModalBasis",
     "uniform_modes",
     "FlapSegment",
@@ -45,121 +45,6 @@ def _array(name, value, n=None):
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name}={a.tolist()} must be finite")
     return a
-
-
-@dataclass(frozen=True)
-class SpanTable:
-    """Spanwise stations of a straight wing, SI units (docs/wing.md §1).
-
-    Parameters
-    ----------
-    r : array_like
-        Span stations [m], strictly increasing, ``r[0] = 0`` the clamped root.
-    chord : array_like
-        Chord [m], > 0 (a scalar is uniform).
-    x_ea, x_cg : array_like
-        Elastic axis and centre of gravity as fractions of the chord from the leading edge,
-        inside (0, 1); ``ε = 2 x/c - 1`` in the section's half chords.
-    mass : array_like
-        Mass per length [kg/m], > 0.
-    I_ea : array_like
-        Torsional mass moment of inertia per length about the elastic axis [kg m].
-    EI_flap, GJ : array_like
-        Flapwise bending and torsion stiffness [N m²].
-    twist : array_like, optional
-        Built-in twist [rad]; it does not enter the linear strip model (no steady loads).
-
-    Stations between the given ones are interpolated linearly (:meth:`at`).
-    """
-
-    r: np.ndarray
-    chord: np.ndarray
-    x_ea: np.ndarray
-    x_cg: np.ndarray
-    mass: np.ndarray
-    I_ea: np.ndarray
-    EI_flap: np.ndarray
-    GJ: np.ndarray
-    twist: np.ndarray | None = None
-
-    def __post_init__(self):
-        r = _array("r", self.r)
-        if r.size < 2 or np.any(np.diff(r) <= 0) or r[0] != 0.0:
-            raise ValueError(
-                f"r={r.tolist()} must be at least 2 strictly increasing stations from r[0] = 0"
-            )
-        object.__setattr__(self, "r", r)
-        for name in ("chord", "x_ea", "x_cg", "mass", "I_ea", "EI_flap", "GJ", "twist"):
-            v = getattr(self, name)
-            if name == "twist" and v is None:
-                v = 0.0
-            object.__setattr__(self, name, _array(name, v, r.size))
-        for name in ("chord", "mass", "I_ea", "EI_flap", "GJ"):
-            a = getattr(self, name)
-            if np.any(a <= 0):
-                raise ValueError(f"{name}={a.tolist()} must be > 0 at every station")
-        for name in ("x_ea", "x_cg"):
-            a = getattr(self, name)
-            if np.any((a <= 0) | (a >= 1)):
-                raise ValueError(f"{name}={a.tolist()} must lie inside the chord, 0 < x/c < 1")
-
-    @property
-    def length(self) -> float:
-        """Semi-span ``L = r[-1]`` [m]."""
-        return float(self.r[-1])
-
-    def at(self, r) -> dict:
-        """Every column interpolated linearly at stations ``r`` (dict of arrays).
-
-        Parameters
-        ----------
-        r : array_like
-            Span stations [m].
-        """
-        r = np.atleast_1d(np.asarray(r, dtype=float))
-        cols = ("chord", "x_ea", "x_cg", "mass", "I_ea", "EI_flap", "GJ", "twist")
-        return {c: np.interp(r, self.r, getattr(self, c)) for c in cols}
-
-    @classmethod
-    def uniform(cls, length, chord, x_ea, x_cg, mass, I_ea, EI_flap, GJ):
-        """A uniform wing: two stations (root and tip) with the same values."""
-        check_positive("length", length)
-        return cls(
-            r=np.array([0.0, float(length)]),
-            chord=chord,
-            x_ea=x_ea,
-            x_cg=x_cg,
-            mass=mass,
-            I_ea=I_ea,
-            EI_flap=EI_flap,
-            GJ=GJ,
-        )
-
-    @classmethod
-    def from_beam_table(cls, table) -> SpanTable:
-        """The wing's table from a :class:`~aeroservo.model.beam.BeamTable` (root at 0).
-
-        Parameters
-        ----------
-        table : BeamTable
-        """
-        r = np.asarray(table.r, dtype=float)
-        return cls(
-            r - r[0],
-            table.chord,
-            table.x_ea,
-            table.x_cg,
-            table.mass,
-            table.I_ea,
-            table.EI_flap,
-            table.GJ,
-            table.twist,
-        )
-
-    def is_uniform(self) -> bool:
-        """Whether every column is the same at every station."""
-        cols = ("chord", "x_ea", "x_cg", "mass", "I_ea", "EI_flap", "GJ")
-        return all(np.ptp(getattr(self, c)) == 0 for c in cols)
 
 
 @dataclass(frozen=True)
@@ -338,8 +223,8 @@ def uniform_modes(table, n_bending=3, n_torsion=2, n_nodes=401, order=None) -> M
 
     Parameters
     ----------
-    table : SpanTable
-        A uniform table (:meth:`SpanTable.is_uniform`).
+    table : BeamTable
+        A uniform table (:meth:`~aeroservo.model.beam.BeamTable.is_uniform`).
     n_bending, n_torsion : int
         Number of bending and torsion modes.
     n_nodes : int
@@ -347,8 +232,8 @@ def uniform_modes(table, n_bending=3, n_torsion=2, n_nodes=401, order=None) -> M
     order : sequence of int, optional
         Mode order; default sorted by the uncoupled frequency.
     """
-    if not isinstance(table, SpanTable) or not table.is_uniform():
-        raise ValueError("uniform_modes needs a uniform SpanTable (SpanTable.uniform)")
+    if not isinstance(table, BeamTable) or not table.is_uniform():
+        raise ValueError("uniform_modes needs a uniform BeamTable (BeamTable.uniform)")
     nb = check_int("n_bending", n_bending, minimum=0)
     nt = check_int("n_torsion", n_torsion, minimum=0)
     if nb + nt == 0:

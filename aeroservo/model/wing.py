@@ -21,12 +21,13 @@ import numpy as np
 from .._checks import as_speeds, check_int, check_positive, check_scalar
 from . import wingfreq
 from .aerodynamics import RISO_B1_18, IndicialSet
+from .beam import BeamTable
 from .controllers import Controller, lag_rate
 from .descriptor import Basis, Model
 from .interface import ModelBase
 from .pencil import LaurentPencil
 from .section import Section
-from .strips import STRIP_RULES, FlapSegment, ModalBasis, SpanTable, strip_layout
+from .strips import STRIP_RULES, FlapSegment, ModalBasis, strip_layout
 from .structure import structural_matrices
 from .wingfreq import theodorsen_p
 
@@ -87,7 +88,7 @@ def local_section(table, r, rho):
 
     Parameters
     ----------
-    table : SpanTable
+    table : BeamTable
     r : float
         Span station [m].
     rho : float
@@ -111,9 +112,9 @@ class WingModel(ModelBase):
 
     Parameters
     ----------
-    table : SpanTable or BeamTable
-        Spanwise chord, elastic axis, centre of gravity, mass and inertia (a
-        :class:`~aeroservo.model.beam.BeamTable` is converted).
+    table : BeamTable
+        Spanwise chord, elastic axis, centre of gravity, mass and inertia
+        (:class:`~aeroservo.model.beam.BeamTable`), root ``r[0] = 0``.
     modes : ModalBasis
         The structural modes (given directly, or :func:`~aeroservo.model.strips.uniform_modes`).
     rho : float
@@ -131,7 +132,7 @@ class WingModel(ModelBase):
     name : str
     """
 
-    table: SpanTable
+    table: BeamTable
     modes: ModalBasis
     rho: float = 1.225
     indicial: IndicialSet = RISO_B1_18
@@ -143,12 +144,12 @@ class WingModel(ModelBase):
     name: str = ""
 
     def __post_init__(self):
-        from .beam import BeamTable
-
-        if isinstance(self.table, BeamTable):
-            object.__setattr__(self, "table", SpanTable.from_beam_table(self.table))
-        if not isinstance(self.table, SpanTable):
-            raise TypeError(f"table must be a SpanTable, got {type(self.table).__name__}")
+        if not isinstance(self.table, BeamTable):
+            raise TypeError(f"table must be a BeamTable, got {type(self.table).__name__}")
+        if self.table.r[0] != 0.0:
+            raise ValueError(
+                f"table.r[0]={float(self.table.r[0])!r} must be 0 (the wing's clamped root)"
+            )
         if not isinstance(self.modes, ModalBasis):
             raise TypeError(f"modes must be a ModalBasis, got {type(self.modes).__name__}")
         if self.modes.r[-1] < self.table.length * (1 - 1e-9):
@@ -310,7 +311,7 @@ class WingModel(ModelBase):
 
         Parameters
         ----------
-        table : BeamTable or SpanTable
+        table : BeamTable
         n_modes : int
             Modes kept (lowest first).
         n_elements : int
@@ -318,13 +319,8 @@ class WingModel(ModelBase):
         **kwargs
             The other fields of :class:`WingModel`.
         """
-        from .beam import BeamTable, beam_modes
+        from .beam import beam_modes
 
-        if isinstance(table, SpanTable):
-            table = BeamTable(
-                table.r, table.chord, table.twist, table.mass, table.I_ea,
-                table.EI_flap, table.GJ, table.x_ea, table.x_cg,
-            )  # fmt: skip
         bm = beam_modes(table, n_elements=n_elements, n_modes=n_modes)
         return cls(table, ModalBasis.from_beam_modes(bm), **kwargs)
 

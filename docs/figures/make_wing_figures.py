@@ -21,14 +21,17 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
 
 from aeroservo.analysis.stability import stability  # noqa: E402
 from aeroservo.model.aerodynamics import JONES  # noqa: E402
+from aeroservo.model.beam import BeamTable  # noqa: E402
 from aeroservo.model.controllers import PressureDifference  # noqa: E402
 from aeroservo.model.section import Flap  # noqa: E402
 from aeroservo.model.shapes import cubic_flap  # noqa: E402
-from aeroservo.model.strips import FlapSegment, SpanTable, uniform_modes  # noqa: E402
+from aeroservo.model.strips import FlapSegment, uniform_modes  # noqa: E402
 from aeroservo.model.wing import SpanController, WingModel  # noqa: E402
 from aeroservo.plotting.style import OKABE_ITO  # noqa: E402
 
-GOLAND = SpanTable.uniform(6.096, 1.8288, 0.33, 0.43, 35.71, 8.64, 9.77e6, 0.987e6)
+GOLAND = BeamTable.uniform(
+    6.096, chord=1.8288, x_ea=0.33, x_cg=0.43, mass=35.71, I_ea=8.64, EI_flap=9.77e6, GJ=0.987e6
+)
 B = 0.9144
 COLOURS = [
     OKABE_ITO[k]
