@@ -424,16 +424,6 @@ class RotorAeroModel(WingModel):
         V = self.axial_speed
         return tuple(_AtRadius(m, self.radius(x), V) for m, x in zip(base, self.strips.r))
 
-    @cached_property
-    def _wake_half_chords(self):
-        # a wake's rate W/b = Ω x/b: the half chord seen at "speed" Ω is b/x
-        b = [sm.section.b / sm._radius for sm in self._strip_models]
-        extra = [
-            self.section_at(self.controllers[i].r).b / self.radius(self.controllers[i].r)
-            for i in self._wake_sensors
-        ]
-        return b + extra
-
     def _sensor_row(self, i, U):
         return super()._sensor_row(i, self.local_speed(U, self.controllers[i].r))
 
@@ -463,10 +453,10 @@ class RotorAeroModel(WingModel):
             raise ValueError(f"rotor speeds Omega must be > 0 rad/s with aerodynamics, got {U!r}")
         E, A, B = super().descriptor(Om)
         nzs = self.indicial.n
-        if nzs and self.axial_speed > 0:
-            # the wake rates W/b: the wing's rows are at Ω x/b (docs/rotor.md (R9))
+        if nzs:
+            # the wake rates W/b: the wing's wake rows relax at Ω/b (docs/rotor.md (R9))
             x = self._wake_radii
-            f = self.local_speed(Om[:, None], x - self.hub_radius) / (Om[:, None] * x)
+            f = self.local_speed(Om[:, None], x - self.hub_radius) / Om[:, None]
             i0 = 2 * self.nq
             for s, fs in enumerate(f.T):
                 iz = slice(i0 + s * nzs, i0 + (s + 1) * nzs)
