@@ -103,7 +103,7 @@ def test_segment_and_csv_errors(tmp_path):
         '[segment.shape]\ntype = "cubic"\neps_hp = 0.6\n[segment.mass_distribution]\n'
         "mass_kg_m = 1.5\n"
     )
-    with pytest.raises(SectionFileError, match=r"\[segment\[0\]\] r_end_m = 7.0: lies beyond"):
+    with pytest.raises(SectionFileError, match=r"\[segment\[1\]\] r_end_m = 7.0: lies beyond"):
         loads_wing(UNIFORM + seg)
     (tmp_path / "t.csv").write_text("r_m,chord_m\n0,1\n")
     text = UNIFORM.replace("length_m = 6.096\n", 'table = "t.csv"\n').replace(
@@ -123,3 +123,17 @@ def test_cli_stability_on_a_wing_file(capsys):
     assert main(["stability", wing_example_path("goland")]) == 0
     out = capsys.readouterr().out
     assert "Goland wing" in out and "137.33" in out and "252.28" in out
+
+
+def test_span_controller_segments_count_from_1():
+    """``segment = 1`` is the first ``[[segment]]`` table (the section files' numbering);
+    ``segment = 0`` is refused in one line naming the key and the line."""
+    path = wing_example_path("goland_dp_flap")
+    text = open(path).read()
+    assert "segment = 1" in text
+    model = load_wing(path).model
+    assert [c.segment for c in model.controllers] == [0]  # Python's index of the first
+    bad = text.replace("segment = 1", "segment = 0")
+    line = next(i for i, ln in enumerate(bad.splitlines(), 1) if ln.startswith("segment = 0"))
+    with pytest.raises(SectionFileError, match=rf":{line}: .*segment = 0: segments count from 1"):
+        loads_wing(bad, path)

@@ -69,7 +69,10 @@ def stability_table(results, labels=None) -> str:
         lines += ["", "notes:"] + notes
     div = next((r.divergence_static for r in results.values() if r.divergence_static), None)
     if div:
-        lines.append(f"\nstatic divergence of the rigid section (closed form): {_fmt(div)} m/s")
+        lines.append(
+            f"\nstatic divergence by the model's closed form: {_fmt(div)} m/s (for a section, "
+            "the rigid airfoil's; the table's diverg. column is the full model's)"
+        )
     return "\n".join(lines)
 
 

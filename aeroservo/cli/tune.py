@@ -84,7 +84,8 @@ def ultimate_lines(u, reference_name) -> list:
     lines = [
         f"ultimate gain K_u = {u.k_u:.6g} × the {reference_name} gains ({g}); "
         f"T_u = {u.T_u:.5g} s ({u.omega_u / (2 * math.pi):.4g} Hz, {u.kind}, "
-        f"{clean(u.mode)} mode), at U0 = {u.U:g} m/s, t½ = {u.t_half:g} s",
+        f"{clean(u.mode)} mode), at U0 = {u.U:g} m/s"
+        + (f", t½ = {u.t_half:g} s" if math.isfinite(u.t_half) else ""),
         f"control.margin's gain margin {u.margin_k_u:.6g} at ω = {u.margin_omega_u:.6g} rad/s",
     ]
     if not math.isclose(u.margin_k_u, u.k_u, rel_tol=1e-6):
@@ -116,11 +117,6 @@ def run(args) -> int:
     if args.file is not None:
         model = run.model
         loop = choose_loop(model, args.loop, run.header, "tuning")
-        if not hasattr(model, "controller"):  # the tuned models rescale a section's controllers
-            raise ValueError(
-                f"{run.header}: tuning a wing's span controllers is not supported yet; "
-                "'aeroservo locus FILE --loop ...' gives the loop's crossing gains"
-            )
         U_range = run.case.U_range or (1.0, 300.0)
         title = f"Ziegler-Nichols tuning, {run.header}, loop {loop + 1} ({model.loops[loop].name})"
         reference_name = "file's"

@@ -190,7 +190,7 @@ def _read_segments(src, data, table, rho):
         v = [v]
     out = []
     for k, d in enumerate(v):
-        t = Table(src, f"segment[{k}]", d)
+        t = Table(src, f"segment[{k + 1}]", d)
         r0 = t.number("r_start_m", required=True, check=NONNEG, what="span start [m]")
         r1 = t.number("r_end_m", required=True, check=POS, what="span end [m]")
         th = t.number("t_half_s", 0.0, check=NONNEG, what="actuator half time [s]")
@@ -213,15 +213,19 @@ def _read_span_controllers(src, data, segments, length):
         v = [v]
     out = []
     for k, d in enumerate(v):
-        t = Table(src, f"span_controller[{k}]", d)
+        t = Table(src, f"span_controller[{k + 1}]", d)
         r = t.number("r_m", required=True, check=NONNEG, what="sensor span station [m]")
         if r > length * (1 + 1e-12):
             raise t.err("r_m", f"lies beyond the tip (semi-span {length:g} m)")
         if not segments:
             raise t.err("type", "a span controller needs a [[segment]] flap", has_value=False)
-        seg = t.integer("segment", 0, minimum=0)
-        if seg >= len(segments):
-            raise t.err("segment", f"must index one of the {len(segments)} [[segment]] tables")
+        # counted from 1, as the section file's flap modes and the command line count
+        seg = t.integer("segment", 1, minimum=0)
+        if seg == 0:
+            raise t.err("segment", "segments count from 1: segment = 1 is the first [[segment]]")
+        if seg > len(segments):
+            raise t.err("segment", f"must name one of the [[segment]] tables, 1..{len(segments)}")
+        seg -= 1
         g = segments[seg].flap
         modes = g.modes if hasattr(g, "modes") else (g,)
         ctrl = _read_controller(t, modes)
