@@ -342,28 +342,25 @@ def figure(path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from aeroservo.plotting.style import OKABE_ITO, rc_context
+    from aeroservo.plotting.style import mode_label, mode_style, rc_context
 
     ext, own = reference_pair()
     r_own, r_ext = stability.stability(own, U_RANGE), stability.stability(ext, U_RANGE)
     with rc_context():
         fig, ax = plt.subplots(1, 3, figsize=(12, 4.2), layout="constrained")
         for res, kw in (
-            (r_own, dict(lw=3.0, alpha=0.45)),
+            (r_own, dict(lw=3.0, alpha=0.45, ls="-", marker="none")),
             (r_ext, dict(ls="none", marker="o", ms=2.5)),
         ):
-            U, lam, groups = res.values, res.eigenvalues, res.modes
-            colour = 0
-            for j in range(lam.shape[1]):
+            U, lam = res.values, res.eigenvalues
+            for j, name in enumerate(res.branch_names):
                 up = lam[:, j].imag > 0
-                if not up.any() or np.all(groups[up, j] == "wake"):
+                if not up.any() or np.all(res.modes[up, j] == "wake"):
                     continue
-                c = (OKABE_ITO["blue"], OKABE_ITO["vermillion"], OKABE_ITO["bluish green"])[
-                    colour % 3
-                ]
-                colour += 1
-                ax[0].plot(U[up], lam[up, j].imag / (2 * np.pi), color=c, **kw)
-                ax[1].plot(U[up], -lam[up, j].real / np.abs(lam[up, j]), color=c, **kw)
+                style = dict(mode_style(name), **kw)
+                lab = mode_label(name) if res is r_own else None
+                ax[0].plot(U[up], lam[up, j].imag / (2 * np.pi), label=lab, **style)
+                ax[1].plot(U[up], -lam[up, j].real / np.abs(lam[up, j]), **style)
         for a in ax[:2]:
             a.axvline(r_own.flutter_speed, color="0.5", lw=0.8, ls=":")
             a.set_xlabel("flow speed $U_0$ [m/s]")
@@ -393,9 +390,9 @@ def figure(path):
         ax[2].set_ylabel("Im $\\lambda$ [rad/s]")
         ax[2].set_ylim(56.0, 66.0)
         ax[2].set_title(f"pitch branch of the pitch-rate loop, $U_0$ = {U:g} m/s", fontsize=9)
-        fig.legend(
-            *ax[2].get_legend_handles_labels(), loc="outside lower right", ncols=3, fontsize=8
-        )
+        h0, l0 = ax[0].get_legend_handles_labels()
+        h2, l2 = ax[2].get_legend_handles_labels()
+        fig.legend(h0 + h2, l0 + l2, loc="outside lower center", ncols=6, fontsize=8)
         fig.savefig(path, dpi=120)
         plt.close(fig)
 
