@@ -28,11 +28,7 @@ FUNCTION_LIMIT = 100  # a function has fewer lines than this
 #: ``(path from the repository root, qualified name) -> length when listed``.  Every entry is
 #: a function in a file another piece of work owns at the time of listing; empty the list as
 #: they are split.
-ALLOWED = {
-    # files from windIO / OpenFAST: read in one pass each
-    ("aeroservo/files/openfast.py", "read_elastodyn"): 101,
-    ("aeroservo/files/windio.py", "read_windio_blade"): 116,
-}
+ALLOWED: dict = {}
 
 MODULES = sorted(PKG.rglob("*.py"))
 

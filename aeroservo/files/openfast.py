@@ -49,6 +49,24 @@ def _station_values(name, value, n, default):
     return arr
 
 
+def _read_decks(path, blade):
+    """The ElastoDyn main file's and the blade file's dictionaries (openfast-io) and the
+    blade file's path."""
+    r = _reader()
+    r.FAST_directory = str(path.parent)
+    try:
+        r.read_ElastoDyn(str(path))
+        ed = r.fst_vt["ElastoDyn"]
+        bld = ed.get(f"BldFile{blade}")
+        if not bld:
+            raise ValueError(f"{path}: no BldFile({blade}) in the ElastoDyn main file")
+        bpath = path.parent / str(bld).strip('"')
+        r.read_ElastoDynBlade(str(bpath))
+    except (IndexError, KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: openfast-io could not read it as ElastoDyn: {exc}") from exc
+    return ed, r.fst_vt["ElastoDynBlade"][0], bpath
+
+
 def read_elastodyn(
     path, blade=1, *, chord=None, GJ=None, I_ea=None, x_ea=0.25, x_cg=None, name=None
 ) -> BladeData:
@@ -82,19 +100,7 @@ def read_elastodyn(
         raise ValueError(f"ElastoDyn file {str(path)!r} does not exist")
     if blade not in (1, 2, 3):
         raise ValueError(f"blade={blade!r} must be 1, 2 or 3")
-    r = _reader()
-    r.FAST_directory = str(path.parent)
-    try:
-        r.read_ElastoDyn(str(path))
-        ed = r.fst_vt["ElastoDyn"]
-        bld = ed.get(f"BldFile{blade}")
-        if not bld:
-            raise ValueError(f"{path}: no BldFile({blade}) in the ElastoDyn main file")
-        bpath = path.parent / str(bld).strip('"')
-        r.read_ElastoDynBlade(str(bpath))
-    except (IndexError, KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: openfast-io could not read it as ElastoDyn: {exc}") from exc
-    b = r.fst_vt["ElastoDynBlade"][0]
+    ed, b, bpath = _read_decks(path, blade)
     tip, hub = float(ed["TipRad"]), float(ed["HubRad"])
     length = tip - hub
     frac = np.asarray(b["BlFract"], dtype=float)

@@ -83,6 +83,45 @@ def _compliance(km, n):
     return out
 
 
+def _auto_axes(grid, K44, K55, ival, notes):
+    """``'swapped'`` where the data are physical only with ``K55`` flapwise and ``cm_y``
+    chordwise (the edgewise stiffness above the flapwise one outboard, the larger cg offset
+    along ``y``), else ``'schema'``; the choice is recorded in ``notes``."""
+    out = grid >= 0.2
+    swapped = np.mean(K44[out] > K55[out]) > 0.5 and np.median(np.abs(ival["cm_y"])) > np.median(
+        np.abs(ival["cm_x"])
+    )
+    if swapped:
+        notes.append(
+            "axes: the data are physical only with K55 flapwise and cm_y chordwise (K44 > K55 "
+            "outboard, |cm_y| > |cm_x|), the opposite of the schema's text; read that way"
+        )
+    return "swapped" if swapped else "schema"
+
+
+def _damping(table, ep, axes, notes):
+    """``{kind: ζ}`` of each kind's first mode from the stiffness-proportional ``mu`` of the
+    file (``ζ = mu ω/2``), or ``{}`` where it gives none; recorded in ``notes``."""
+    mu = np.asarray(ep.get("structural_damping", {}).get("mu", [0.0] * 6), float)
+    if not np.any(mu > 0):
+        notes.append("damping: the file gives none (mu = 0)")
+        return {}
+    damping = {}
+    bm = beam_modes(table, 40, n_modes=8, edgewise=True)
+    for kind, k in (
+        ("flap", 3 if axes == "schema" else 4),
+        ("edge", 4 if axes == "schema" else 3),
+        ("torsion", 5),
+    ):
+        w = [f for f, n in zip(bm.frequencies, bm.names) if n.endswith(kind)]
+        if w:
+            damping[kind] = 0.5 * mu[k] * w[0]
+    notes.append(
+        f"damping: stiffness-proportional mu = {mu.tolist()} as zeta = mu omega/2 of each kind's 1st mode"
+    )
+    return damping
+
+
 def read_windio_blade(path, *, axes="auto", max_coupling=0.3, name=None) -> BladeData:
     """A blade from a windIO turbine YAML.
 
@@ -123,16 +162,7 @@ def read_windio_blade(path, *, axes="auto", max_coupling=0.3, name=None) -> Blad
     ival.update({k: np.interp(grid, gi, np.asarray(im[k], float)) for k in ("i_edge", "i_flap")})
     notes = []
     if axes == "auto":
-        out = grid >= 0.2
-        swapped = np.mean(K44[out] > K55[out]) > 0.5 and np.median(
-            np.abs(ival["cm_y"])
-        ) > np.median(np.abs(ival["cm_x"]))
-        axes = "swapped" if swapped else "schema"
-        if swapped:
-            notes.append(
-                "axes: the data are physical only with K55 flapwise and cm_y chordwise (K44 > K55 "
-                "outboard, |cm_y| > |cm_x|), the opposite of the schema's text; read that way"
-            )
+        axes = _auto_axes(grid, K44, K55, ival, notes)
     EIf, EIe, cm = (K44, K55, ival["cm_x"]) if axes == "schema" else (K55, K44, ival["cm_y"])
     worst = np.abs(comp[:, 3:]).max(axis=0)
     if max(worst[1], worst[2]) > max_coupling:
@@ -174,23 +204,7 @@ def read_windio_blade(path, *, axes="auto", max_coupling=0.3, name=None) -> Blad
         hub_radius=hub,
     )
     rated = d.get("control", {}).get("rated_rotor_speed")
-    mu = np.asarray(ep.get("structural_damping", {}).get("mu", [0.0] * 6), float)
-    damping = {}
-    if np.any(mu > 0):
-        bm = beam_modes(table, 40, n_modes=8, edgewise=True)
-        for kind, k in (
-            ("flap", 3 if axes == "schema" else 4),
-            ("edge", 4 if axes == "schema" else 3),
-            ("torsion", 5),
-        ):
-            w = [f for f, n in zip(bm.frequencies, bm.names) if n.endswith(kind)]
-            if w:
-                damping[kind] = 0.5 * mu[k] * w[0]
-        notes.append(
-            f"damping: stiffness-proportional mu = {mu.tolist()} as zeta = mu omega/2 of each kind's 1st mode"
-        )
-    else:
-        notes.append("damping: the file gives none (mu = 0)")
+    damping = _damping(table, ep, axes, notes)
     return BladeData(
         table=table,
         rated_speed=None if rated is None else float(rated) * math.pi / 30,
