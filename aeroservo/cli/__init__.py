@@ -35,6 +35,7 @@ SUBCOMMANDS = {
     "study": ("study", "the paper's parameter studies (figure and data)"),
     "tune": ("tune", "Ziegler-Nichols tuning of a controller gain"),
     "modes": ("modes", "natural frequencies and names of a file's structural modes in vacuum"),
+    "campbell": ("campbell", "Campbell diagram of a blade from a windIO or ElastoDyn file"),
 }
 
 

@@ -1,0 +1,199 @@
+"""``aeroservo campbell BLADE_FILE``: the Campbell diagram of a blade read from public data."""
+
+from __future__ import annotations
+
+DESCRIPTION = (
+    "Campbell diagram of a rotating blade read from a windIO turbine YAML (.yaml, .yml) or "
+    "an OpenFAST ElastoDyn main file (any other suffix): the frequencies [Hz] of the named "
+    "blade modes from rest to --rpm-max, in vacuum (structural damping only) or with --aero "
+    "with the wing's strips in still air, their damping and the flutter onsets "
+    "(docs/rotor.md §5). Needs the optional packages: pip install 'aeroservo[rotor]'."
+)
+
+#: Beam finite elements of the blade (converged: 40 and 80 agree to 1e-3, docs/rotor.md §7).
+N_ELEMENTS = 40
+#: Strips of the still-air model (``--aero``), as docs/rotor.md §4.
+N_STRIPS = 20
+
+
+def add_arguments(p):
+    """Arguments of ``aeroservo campbell``."""
+    from ._common import add_output_arguments, count_arg, positive_arg
+
+    p.add_argument(
+        "file",
+        metavar="BLADE_FILE",
+        help="windIO turbine YAML (.yaml, .yml) or OpenFAST ElastoDyn main file (.dat, ...)",
+    )
+    p.add_argument(
+        "--rpm-max", type=positive_arg, required=True, metavar="X", help="highest rotor speed [rpm]"
+    )
+    p.add_argument(
+        "--rated-rpm",
+        type=positive_arg,
+        default=None,
+        metavar="R",
+        help="rated rotor speed [rpm] (default: the file's)",
+    )
+    p.add_argument(
+        "--n",
+        type=count_arg(2, 2001, "rotor speeds"),
+        default=51,
+        metavar="N",
+        help="rotor speeds from 0 (--aero: from rpm-max/N) to --rpm-max (default 51)",
+    )
+    p.add_argument(
+        "--modes",
+        type=count_arg(1, 12, "blade modes"),
+        default=4,
+        metavar="M",
+        help="blade modes followed (default 4); the model carries 2M beam modes",
+    )
+    p.add_argument(
+        "--aero",
+        action="store_true",
+        help="add the wing's strips in still air (damping and flutter onsets)",
+    )
+    add_output_arguments(p)
+
+
+def read_blade(path):
+    """The :class:`~aeroservo.model.rotor.BladeData` of ``path`` by its suffix; a missing
+    file or optional package is a one-line :class:`ValueError`."""
+    import os
+
+    from ._common import clean
+
+    if not os.path.isfile(path):
+        raise ValueError(f"blade file {clean(repr(path))} does not exist")
+    windio = os.path.splitext(path)[1].lower() in (".yaml", ".yml")
+    try:
+        if windio:
+            from ..files.windio import read_windio_blade
+
+            return read_windio_blade(path)
+        from ..files.openfast import read_elastodyn
+
+        return read_elastodyn(path)
+    except ImportError as exc:
+        need = "windio" if windio else "openfast-io"
+        raise ValueError(
+            f"{clean(path)}: reading it needs {need} ({clean(exc)}); pip install 'aeroservo[rotor]'"
+        ) from None
+
+
+def _model(bd, args, rated):
+    n_beam = 2 * args.modes
+    if not args.aero:
+        return bd.model(n_modes=n_beam, n_elements=N_ELEMENTS, rated_speed=rated)
+    from ..model.rotor import rotor_aero_model
+
+    return rotor_aero_model(
+        bd.table,
+        n_modes=n_beam,
+        n_elements=N_ELEMENTS,
+        damping=dict(bd.damping),
+        rated_speed=rated,
+        n_strips=N_STRIPS,
+        name=bd.name,
+    )
+
+
+def _rows(res):
+    import math
+
+    two_pi = 2 * math.pi
+    modes = []
+    for j, name in enumerate(res.names):
+        modes.append(
+            dict(
+                record="mode",
+                mode=name,
+                f0_Hz=float(res.frequencies[0, j]) / two_pi,
+                f_max_Hz=float(res.frequencies[-1, j]) / two_pi,
+                zeta0=float(res.damping_ratio[0, j]),
+                zeta_max=float(res.damping_ratio[-1, j]),
+            )
+        )
+    onsets = [
+        dict(
+            record="onset",
+            kind=o["kind"],
+            mode=o["mode"],
+            rpm=o["rpm"],
+            ratio_to_rated=o["ratio_to_rated"],
+            tip_speed_m_s=o["tip_speed"],
+            frequency_Hz=o["frequency"] / two_pi,
+        )
+        for o in res.onsets
+    ]
+    return modes, onsets
+
+
+def _print_table(res, modes, onsets, args, rpm0):
+    wn = max([4] + [len(m["mode"]) for m in modes])
+    z = "  {:>10}  {:>10}".format("zeta lo", "zeta hi") if args.aero else ""
+    lo = f"f {rpm0:.4g} rpm" if rpm0 > 0 else "f 0 rpm"
+    print(f"{'mode':<{wn}}  {lo + ' [Hz]':>16}  {f'f {args.rpm_max:.4g} rpm [Hz]':>16}{z}")
+    for m in modes:
+        zz = f"  {m['zeta0']:>10.4g}  {m['zeta_max']:>10.4g}" if args.aero else ""
+        print(f"{m['mode']:<{wn}}  {m['f0_Hz']:>16.5g}  {m['f_max_Hz']:>16.5g}{zz}")
+    if not onsets:
+        print(f"no onset up to {args.rpm_max:.4g} rpm" + ("" if args.aero else " (in vacuum)"))
+        return
+    print(f"{'onset':<10}  {'mode':<{wn}}  {'rpm':>8}  {'x rated':>8}  {'tip speed [m/s]':>15}")
+    for o in onsets:
+        ratio = "-" if o["ratio_to_rated"] is None else f"{o['ratio_to_rated']:.4g}"
+        tip = "-" if o["tip_speed_m_s"] is None else f"{o['tip_speed_m_s']:.4g}"
+        print(f"{o['kind']:<10}  {o['mode']:<{wn}}  {o['rpm']:>8.4g}  {ratio:>8}  {tip:>15}")
+
+
+def run(args) -> int:
+    """Run ``aeroservo campbell``."""
+    from ._common import Outputs, check_outputs, clean, csv_text, figure_writer, json_text, report
+
+    outputs = check_outputs(args, inputs=[args.file])
+    bd = read_blade(args.file)
+    import math
+    import warnings
+
+    import numpy as np
+
+    from ..analysis.campbell import campbell
+
+    rated = args.rated_rpm * math.pi / 30 if args.rated_rpm is not None else bd.rated_speed
+    model = _model(bd, args, rated)
+    Om_max = args.rpm_max * math.pi / 30
+    lo = Om_max / args.n if args.aero else 0.0  # the strips need a local speed W > 0
+    speeds = np.linspace(lo, Om_max, args.n)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the strips' wake-lag warnings near rest
+        res = campbell(model, speeds, n_modes=args.modes, rated_speed=rated)
+    kind = "still air (strips)" if args.aero else "in vacuum"
+    rated_text = "" if rated is None else f", rated {rated * 30 / math.pi:.4g} rpm"
+    print(f"{clean(args.file)}: {clean(bd.name)}, Campbell diagram {kind}{rated_text}", flush=True)
+    modes, onsets = _rows(res)
+    _print_table(res, modes, onsets, args, lo * 30 / math.pi)
+    data = dict(
+        command="campbell",
+        file=args.file,
+        label=res.label,
+        aero=bool(args.aero),
+        rated_rpm=None if rated is None else rated * 30 / math.pi,
+        rpm=[float(x) * 30 / math.pi for x in res.rotor_speed],
+        modes=modes,
+        onsets=onsets,
+        notes=list(bd.notes),
+        result=res.to_dict(),
+    )
+    out = Outputs(getattr(args, "data_stream", None))
+    if "plot" in outputs:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        axes = res.plot(damping=bool(args.aero))
+        out.add(outputs["plot"], figure_writer(np.ravel(axes)[0].figure))
+    out.add_text(outputs.get("json"), json_text(data))
+    out.add_text(outputs.get("csv"), csv_text(res._table_rows()))
+    report(out.commit())
+    return 0
