@@ -126,6 +126,7 @@ def _one_line_error(p, *words):
     [
         (["none.dat", "--rpm-max", 10], ["does not exist"]),
         ([MAIN, "--rpm-max", -1], ["--rpm-max", "> 0"]),
+        ([MAIN, "--rpm-max", "inf"], ["--rpm-max", "finite"]),
         ([MAIN, "--rpm-max", 0], ["--rpm-max", "> 0"]),
         ([MAIN, "--rpm-max", 10, "--modes", 0], ["--modes", "1 to 12"]),
         ([MAIN, "--rpm-max", 10, "--n", 1], ["--n", "2 to 2,001"]),
@@ -154,3 +155,6 @@ def test_missing_package(tmp_path):
     bad = tmp_path / "blade.yaml"
     bad.write_text("name: x\ncomponents:\n  tower: {}\n")
     _one_line_error(_run(bad, "--rpm-max", 10), "components.blade is missing")
+    bad.write_text("a: [1, 2\n")
+    _one_line_error(_run(bad, "--rpm-max", 10), "could not be read as a windIO turbine YAML")
+    _one_line_error(_run(tmp_path, "--rpm-max", 10), "is not a regular file")

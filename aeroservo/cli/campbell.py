@@ -18,7 +18,7 @@ N_STRIPS = 20
 
 def add_arguments(p):
     """Arguments of ``aeroservo campbell``."""
-    from ._common import add_output_arguments, count_arg, positive_arg
+    from ._common import add_output_arguments, count_arg
 
     p.add_argument(
         "file",
@@ -26,11 +26,15 @@ def add_arguments(p):
         help="windIO turbine YAML (.yaml, .yml) or OpenFAST ElastoDyn main file (.dat, ...)",
     )
     p.add_argument(
-        "--rpm-max", type=positive_arg, required=True, metavar="X", help="highest rotor speed [rpm]"
+        "--rpm-max",
+        type=_finite_positive,
+        required=True,
+        metavar="X",
+        help="highest rotor speed [rpm]",
     )
     p.add_argument(
         "--rated-rpm",
-        type=positive_arg,
+        type=_finite_positive,
         default=None,
         metavar="R",
         help="rated rotor speed [rpm] (default: the file's)",
@@ -57,16 +61,30 @@ def add_arguments(p):
     add_output_arguments(p)
 
 
+def _finite_positive(text):
+    """argparse type: a finite float > 0."""
+    import math
+
+    from ._common import _number_arg
+
+    return _number_arg(text, lambda v: 0 < v < math.inf, "a finite number > 0")
+
+
 def read_blade(path):
-    """The :class:`~aeroservo.model.rotor.BladeData` of ``path`` by its suffix; a missing
-    file or optional package is a one-line :class:`ValueError`."""
+    """The :class:`~aeroservo.model.rotor.BladeData` of ``path`` by its suffix
+    (``.yaml``/``.yml``: windIO, else ElastoDyn); a missing file, a missing optional package
+    or a file the reader cannot parse is a one-line :class:`ValueError`."""
     import os
 
     from ._common import clean
 
+    shown = clean(repr(path))
+    if not os.path.exists(path):
+        raise ValueError(f"blade file {shown} does not exist")
     if not os.path.isfile(path):
-        raise ValueError(f"blade file {clean(repr(path))} does not exist")
+        raise ValueError(f"blade file {shown} is not a regular file")
     windio = os.path.splitext(path)[1].lower() in (".yaml", ".yml")
+    need, what = ("windio", "a windIO turbine YAML") if windio else ("openfast-io", "ElastoDyn")
     try:
         if windio:
             from ..files.windio import read_windio_blade
@@ -75,11 +93,15 @@ def read_blade(path):
         from ..files.openfast import read_elastodyn
 
         return read_elastodyn(path)
-    except ImportError as exc:
-        need = "windio" if windio else "openfast-io"
+    except ImportError:
         raise ValueError(
-            f"{clean(path)}: reading it needs {need} ({clean(exc)}); pip install 'aeroservo[rotor]'"
+            f"reading {shown} ({what}) needs {need}: pip install 'aeroservo[rotor]'"
         ) from None
+    except (ValueError, TypeError, OSError):
+        raise
+    except Exception as exc:  # the YAML parser's errors, a file of the wrong structure
+        why = " ".join(str(exc).split()) or type(exc).__name__
+        raise ValueError(f"{shown} could not be read as {what}: {clean(why)}") from None
 
 
 def _model(bd, args, rated):
