@@ -1,0 +1,123 @@
+"""Benchmark: a design-space map of the flapped rotating blade, serial against dask.
+
+The blade of ``tests/test_rotor_aero.py`` (10 m, hub radius 2 m, soft torsion, cg 15 % chord
+aft of the elastic axis; 4 modes, 12 strips) with one 2.5 m flap segment centred at 4 span
+stations, a Δp controller (sensor at the segment's centre, ``ε_p = -0.8``) at 4 gains:
+16 :class:`~aeroservo.model.rotor.RotorAeroModel` swept over the rotor speed 0.5..8 rad/s
+(60-speed starting grid) by :func:`aeroservo.analysis.sweeps.sweep`, run
+
+* serially (``n_jobs=1``);
+* on ``dask.distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False)``
+  (``client=``);
+
+each best of 3 after one warm-up run.  Prints the times, their ratio, whether the cluster's
+result equals the serial one exactly (every crossing's value and frequency ``==``), and the
+map: the first stable rotor-speed interval [rad/s] per centre and gain (its upper end the
+flutter rotor speed, its lower end the flap's static divergence under control).
+
+Run: ``python benchmarks/bench_rotor_map.py`` (needs ``dask[distributed]``).
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+
+import numpy as np
+from _timing import best_of as _best_of
+
+from aeroservo.analysis.sweeps import sweep
+from aeroservo.model.beam import BeamTable
+from aeroservo.model.controllers import PressureDifference
+from aeroservo.model.rotor import rotor_aero_model
+from aeroservo.model.section import Flap
+from aeroservo.model.shapes import cubic_flap
+from aeroservo.model.strips import FlapSegment
+from aeroservo.model.wing import SpanController
+
+HALF, REPEAT = 1.25, 3
+CENTRES = (2.5, 4.5, 6.5, 8.5)  # segment centre, from the hub end of the blade [m]
+GAINS = (0.0, -0.5, -1.0, -1.5)  # Δp gain A_ΔP
+
+
+def build(centre, gain):
+    """The flapped blade with its segment centred at ``centre`` [m] and Δp gain ``gain``."""
+    flap = Flap.from_mass_distribution(
+        cubic_flap(0.6, 1.0), 0.5, 2 * np.pi * 100, Flap.linear_density(0.5, 0.5, 0.6, 1.0, 1.0)
+    )
+    table = BeamTable.uniform(
+        10.0, hub_radius=2.0, chord=1.0, mass=20.0, I_ea=2.0, EI_flap=2e5, GJ=2e4,
+        x_ea=0.25, x_cg=0.40,
+    )  # fmt: skip
+    segs = (FlapSegment(centre - HALF, centre + HALF, flap),)
+    ctr = (SpanController(PressureDifference(gain, -0.8), centre),)
+    return rotor_aero_model(
+        table, n_modes=4, edgewise=False, n_strips=12, flaps=segs, controllers=ctr
+    )
+
+
+def run(centres=CENTRES, gains=GAINS, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return sweep(
+            build, {"centre": centres, "gain": gains}, U_range=(0.5, 8.0), n=60, quiet=True, **kw
+        )
+
+
+def interval(point):
+    """``"lo-hi"``: the first stable rotor-speed interval [rad/s] ('-': none up to 8 rad/s).
+
+    Its upper end is the flutter rotor speed; with control the flap diverges statically at
+    low rotor speed, so the lower end is above 0.5 rad/s.
+    """
+    s = point.stable_intervals
+    return f"{s[0].lo:.3f}-{s[0].hi:.3f}" if s else "-"
+
+
+def same(a, b):
+    """Every crossing's value and frequency equal, and every point equal."""
+    return len(a.points) == len(b.points) and all(
+        p == q
+        and [(c.value, c.frequency) for c in p.crossings]
+        == [(c.value, c.frequency) for c in q.crossings]
+        for p, q in zip(a.points, b.points)
+    )
+
+
+def table(res, centres, gains):
+    print(f"{'centre [m]':>11}" + "".join(f"{'A_dp=' + format(g, 'g'):>13}" for g in gains))
+    on = {p.values: interval(p) for p in res.points}
+    for c in centres:
+        print(f"{c:11g}" + "".join(f"{on[c, g]:>13}" for g in gains))
+
+
+def main(centres=CENTRES, gains=GAINS):
+    from dask.distributed import Client, LocalCluster
+
+    n = len(centres) * len(gains)
+    print(
+        f"rotor map: {len(centres)} flap centres x {len(gains)} dp gains = {n} rotor models, "
+        f"60-speed grid 0.5..8 rad/s; best of {REPEAT} after a warm-up"
+    )
+    serial, rs = _best_of(lambda: run(centres, gains, n_jobs=1), REPEAT, warmup=True)
+    print(f"  serial (n_jobs=1):                          {serial:.3f} s")
+    with (
+        LocalCluster(
+            n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        dask, rd = _best_of(lambda: run(centres, gains, client=client), REPEAT, warmup=True)
+    print(
+        f"  dask LocalCluster, 1 in-process worker:     {dask:.3f} s  dask/serial "
+        f"{dask / serial:.2f}  identical to serial: {same(rs, rd)}"
+    )
+    print("first stable interval of the rotor speed [rad/s] (no flap control: 0.5-2.844)")
+    table(rs, centres, gains)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] == "fine":  # the map quoted in docs/rotor.md
+        main(tuple(np.linspace(1.25, 8.75, 7)), (0.0, -0.5, -1.0, -1.5, -2.0))
+    else:
+        main()
