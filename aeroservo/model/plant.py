@@ -45,10 +45,9 @@ import numpy as np
 from .._checks import as_speeds, check_speed
 from ..errors import plain
 from . import signals
-from .blocks import sysname
 from .controllers import Controller
 from .descriptor import Model
-from .interface import Loop, ModelBase
+from .interface import Loop, ModelBase, sysname
 
 __all__ = [
     "PLANT_INPUTS",
