@@ -20,6 +20,7 @@ Run: ``python benchmarks/bench_rotor_map.py`` (needs ``dask[distributed]``).
 
 from __future__ import annotations
 
+import pathlib
 import sys
 import warnings
 
@@ -27,33 +28,13 @@ import numpy as np
 from _timing import best_of as _best_of
 
 from aeroservo.analysis.sweeps import sweep
-from aeroservo.model.beam import BeamTable
-from aeroservo.model.controllers import PressureDifference
-from aeroservo.model.rotor import rotor_aero_model
-from aeroservo.model.section import Flap
-from aeroservo.model.shapes import cubic_flap
-from aeroservo.model.strips import FlapSegment
-from aeroservo.model.wing import SpanController
 
-HALF, REPEAT = 1.25, 3
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
+from test_rotor_map import build  # noqa: E402  (the map's blade, one definition)
+
+REPEAT = 3
 CENTRES = (2.5, 4.5, 6.5, 8.5)  # segment centre, from the hub end of the blade [m]
 GAINS = (0.0, -0.5, -1.0, -1.5)  # Δp gain A_ΔP
-
-
-def build(centre, gain):
-    """The flapped blade with its segment centred at ``centre`` [m] and Δp gain ``gain``."""
-    flap = Flap.from_mass_distribution(
-        cubic_flap(0.6, 1.0), 0.5, 2 * np.pi * 100, Flap.linear_density(0.5, 0.5, 0.6, 1.0, 1.0)
-    )
-    table = BeamTable.uniform(
-        10.0, hub_radius=2.0, chord=1.0, mass=20.0, I_ea=2.0, EI_flap=2e5, GJ=2e4,
-        x_ea=0.25, x_cg=0.40,
-    )  # fmt: skip
-    segs = (FlapSegment(centre - HALF, centre + HALF, flap),)
-    ctr = (SpanController(PressureDifference(gain, -0.8), centre),)
-    return rotor_aero_model(
-        table, n_modes=4, edgewise=False, n_strips=12, flaps=segs, controllers=ctr
-    )
 
 
 def run(centres=CENTRES, gains=GAINS, **kw):
