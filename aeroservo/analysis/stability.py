@@ -38,6 +38,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .._assign import greedy_assignment
 from .._checks import as_speeds, check_real, check_speed_range
 from .._io import to_jsonable
 from .._linalg import equilibrated_cond
@@ -183,15 +184,13 @@ MATCH_FACTOR = 2.0
 
 
 def _cheapest_first(cost):
-    """A one-to-one assignment of rows to columns, the cheapest finite pairs first."""
-    used_r, used_c, out = set(), set(), []
-    for k in np.argsort(cost, axis=None, kind="stable"):
-        i, j = divmod(int(k), cost.shape[1])
-        if np.isfinite(cost[i, j]) and i not in used_r and j not in used_c:
-            used_r.add(i)
-            used_c.add(j)
-            out.append((i, j))
-    return out
+    """The finite pairs ``(i, j)`` of :func:`~aeroservo._assign.greedy_assignment` of a
+    rectangular ``cost`` (padded to a square with infinite costs, which it takes last)."""
+    r, c = cost.shape
+    square = np.full((max(r, c),) * 2, np.inf)
+    square[:r, :c] = cost
+    cols = greedy_assignment(square)[:r]
+    return [(i, int(j)) for i, j in enumerate(cols) if j < c and np.isfinite(cost[i, j])]
 
 
 def _branch_names(model, res) -> list:
